@@ -1,0 +1,170 @@
+#include "Law2_ScGeom_ParallelBondPhys_Brittle.hpp"
+#include <core/Interaction.hpp>
+#include <core/Omega.hpp>
+#include <core/Scene.hpp>
+#include <stdexcept>
+
+namespace yade {
+
+YADE_PLUGIN((Law2_ScGeom_ParallelBondPhys_Brittle));
+CREATE_LOGGER(Law2_ScGeom_ParallelBondPhys_Brittle);
+
+// F_n = k_n A u_n with u_n the opening since creation; F_s incremental in the rotated contact frame.
+void Law2_ScGeom_ParallelBondPhys_Brittle::elasticForces(const ScGeom& geom, ParallelBondPhys& phys, const ParallelBondRole& role, Real area) const
+{
+	const Real opening = phys.initialPenetration - geom.penetrationDepth;
+	phys.normalForce   = (-role.kn * area * opening) * geom.normal; // YADE's sign: positive along the normal in compression
+	geom.rotate(phys.shearForce);
+	phys.shearForce -= (role.ks * area) * geom.shearIncrement();
+}
+
+void Law2_ScGeom_ParallelBondPhys_Brittle::elasticMoments(
+        const ScGeom6D& geom, ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const
+{
+	phys.bendingMoment  = (role.kn * s.inertia) * geom.getBending();
+	phys.twistingMoment = (role.ks * s.polar * geom.getTwist()) * geom.normal;
+}
+
+// Tractions of the parallel bond and their energy release rates G_I = <sigma>^2/(2 k_n), G_II = tau^2/(2 k_s) (Eqs. 4-9).
+Law2_ScGeom_ParallelBondPhys_Brittle::Release Law2_ScGeom_ParallelBondPhys_Brittle::release(
+        const ScGeom& geom, const ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const
+{
+	Real sigma = -phys.normalForce.dot(geom.normal) / s.area;
+	Real tau   = phys.shearForce.norm() / s.area;
+	if (role.moments) {
+		sigma += role.momentFactor * phys.bendingMoment.norm() * s.radius / s.inertia;
+		tau += role.momentFactor * phys.twistingMoment.norm() * s.radius / s.polar;
+	}
+	const Real tension = math::max(sigma, Real(0));
+	return Release { tension * tension / (2 * role.kn), (role.ks > 0) ? tau * tau / (2 * role.ks) : Real(0) };
+}
+
+Real Law2_ScGeom_ParallelBondPhys_Brittle::storedEnergy(const ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const
+{
+	Real energy = 0.5 * phys.normalForce.squaredNorm() / phys.kn;
+	if (phys.ks > 0) energy += 0.5 * phys.shearForce.squaredNorm() / phys.ks;
+	if (role.moments) {
+		energy += 0.5 * phys.bendingMoment.squaredNorm() / (role.kn * s.inertia);
+		if (role.ks > 0) energy += 0.5 * phys.twistingMoment.squaredNorm() / (role.ks * s.polar);
+	}
+	return energy;
+}
+
+void Law2_ScGeom_ParallelBondPhys_Brittle::breakBond(const ScGeom& geom, ParallelBondPhys& phys, const Release& g, Real energy, const Interaction* I)
+{
+	if (scene->trackEnergy) scene->energy->add(energy, "bondFracture", fractureIx, /*reset*/ false);
+	if (recordBreaks) {
+#pragma omp critical(ParallelBondBreakRecord)
+		{
+			breakIter.push_back(int(scene->iter));
+			breakTime.push_back(scene->time);
+			breakPos.push_back(geom.contactPoint);
+			breakNormal.push_back(geom.normal);
+			breakIds.push_back(Vector2i(I->getId1(), I->getId2()));
+			breakRole.push_back(phys.role->id);
+			breakGI.push_back(g.GI);
+			breakGII.push_back(g.GII);
+			breakEnergy.push_back(energy);
+		}
+	}
+	phys.bonded      = false;
+	phys.normalForce = phys.shearForce = phys.bendingMoment = phys.twistingMoment = Vector3r::Zero();
+	phys.kn                                                                       = phys.contactKn;
+	phys.ks                                                                       = phys.contactKs;
+}
+
+// What is left of a broken bond: repulsion while the particles overlap, Coulomb friction, no tension.
+bool Law2_ScGeom_ParallelBondPhys_Brittle::crackFaceContact(ScGeom& geom, ParallelBondPhys& phys)
+{
+	if (geom.penetrationDepth <= 0) {
+		phys.normalForce = phys.shearForce = Vector3r::Zero();
+		return false;
+	}
+	const Real fn    = phys.kn * geom.penetrationDepth;
+	phys.normalForce = fn * geom.normal;
+	geom.rotate(phys.shearForce);
+	phys.shearForce -= phys.ks * geom.shearIncrement();
+	const Real maxFs = fn * phys.tangensOfFrictionAngle, fs = phys.shearForce.norm();
+	if (fs > maxFs) {
+		const Vector3r trial = phys.shearForce;
+		phys.shearForce *= maxFs / fs;
+		if (scene->trackEnergy and phys.ks > 0) {
+			scene->energy->add((trial - phys.shearForce).dot(phys.shearForce) / phys.ks, "contactFriction", frictionIx, /*reset*/ false);
+		}
+	}
+	if (scene->trackEnergy) {
+		Real elastic = 0.5 * fn * fn / phys.kn;
+		if (phys.ks > 0) elastic += 0.5 * phys.shearForce.squaredNorm() / phys.ks;
+		scene->energy->add(elastic, "contactElastic", contactIx, /*reset*/ true);
+	}
+	return true;
+}
+
+void Law2_ScGeom_ParallelBondPhys_Brittle::applyForces(const ScGeom& geom, const ParallelBondPhys& phys, const Interaction* I, bool moments)
+{
+	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
+	const Vector3r   shift2 = scene->isPeriodic ? scene->cell->intrShiftPos(I->cellDist) : Vector3r::Zero();
+	applyForceAtContactPoint(
+	        -phys.normalForce - phys.shearForce,
+	        geom.contactPoint,
+	        id1,
+	        Body::byId(id1, scene)->state->pos,
+	        id2,
+	        Body::byId(id2, scene)->state->pos + shift2);
+	if (moments) {
+		const Vector3r moment = phys.bendingMoment + phys.twistingMoment;
+		scene->forces.addTorque(id1, -moment);
+		scene->forces.addTorque(id2, moment);
+	}
+}
+
+bool Law2_ScGeom_ParallelBondPhys_Brittle::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	auto& geom = *static_cast<ScGeom*>(ig.get());
+	auto& phys = *static_cast<ParallelBondPhys*>(ip.get());
+	if (not phys.bonded) {
+		if (not crackFaceContact(geom, phys)) return neverErase;
+		applyForces(geom, phys, I, false);
+		return true;
+	}
+	if (not phys.role) {
+		throw std::runtime_error(
+		        "ParallelBondPhys of interaction " + std::to_string(I->getId1()) + "-" + std::to_string(I->getId2()) + " is bonded but its role is None");
+	}
+	const ParallelBondRole& role    = *phys.role;
+	const auto              section = role.section(geom.radius1, geom.radius2);
+	phys.kn                         = role.kn * section.area;
+	phys.ks                         = role.ks * section.area;
+	elasticForces(geom, phys, role, section.area);
+	if (role.moments) {
+		const auto* geom6 = dynamic_cast<const ScGeom6D*>(&geom);
+		if (not geom6) throw std::runtime_error("ParallelBondRole '" + role.name + "' has moments: use Ig2_Sphere_Sphere_ScGeom6D");
+		elasticMoments(*geom6, phys, role, section);
+	}
+	if (role.breakable) {
+		const Release g = release(geom, phys, role, section);
+		if (g.GI / role.GIc + g.GII / role.GIIc >= 1) { // Eq. 10
+			breakBond(geom, phys, g, storedEnergy(phys, role, section), I);
+			// Particles pressed together go on as a crack-face contact from the next step.
+			return neverErase or geom.penetrationDepth > 0;
+		}
+	}
+	if (scene->trackEnergy) scene->energy->add(storedEnergy(phys, role, section), "bondElastic", elasticIx, /*reset*/ true);
+	applyForces(geom, phys, I, role.moments);
+	return true;
+}
+
+void Law2_ScGeom_ParallelBondPhys_Brittle::clearBreaks()
+{
+	breakIter.clear();
+	breakTime.clear();
+	breakPos.clear();
+	breakNormal.clear();
+	breakIds.clear();
+	breakRole.clear();
+	breakGI.clear();
+	breakGII.clear();
+	breakEnergy.clear();
+}
+
+} // namespace yade

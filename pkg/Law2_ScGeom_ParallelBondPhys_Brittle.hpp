@@ -1,0 +1,60 @@
+// Linear elastic, brittle parallel bond failing by the mode-mixity criterion (paper Eqs. 4-10).
+#pragma once
+
+#include "ParallelBondPhys.hpp"
+#include <core/Dispatching.hpp>
+#include <pkg/dem/ScGeom.hpp>
+
+namespace yade {
+
+class Law2_ScGeom_ParallelBondPhys_Brittle : public LawFunctor {
+	// Energy release rates of the current tractions [J/m²].
+	struct Release {
+		Real GI, GII;
+	};
+	void    elasticForces(const ScGeom& geom, ParallelBondPhys& phys, const ParallelBondRole& role, Real area) const;
+	void    elasticMoments(const ScGeom6D& geom, ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const;
+	Release release(const ScGeom& geom, const ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const;
+	Real    storedEnergy(const ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const;
+	void    breakBond(const ScGeom& geom, ParallelBondPhys& phys, const Release& g, Real energy, const Interaction* I);
+	bool    crackFaceContact(ScGeom& geom, ParallelBondPhys& phys);
+	void    applyForces(const ScGeom& geom, const ParallelBondPhys& phys, const Interaction* I, bool moments);
+
+public:
+	bool go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) override;
+	void clearBreaks();
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ParallelBondPhys_Brittle,LawFunctor,
+		"Parallel bond, linear elastic and brittle (paper section 2, Eqs. 4-10), for :yref:`ParallelBondPhys` made by :yref:`Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys`.\n\n"
+		"Normal force $F_n=k_nA\\,u_n$ (tension positive, $u_n$ the opening since the bond was created), shear force accumulated from shear displacement increments, $\\Delta F_s=-k_sA\\,\\Delta u_s$, rotated with the contact frame; "
+		"for roles with :yref:`moments<ParallelBondRole.moments>` also bending and twisting moments $k_nI\\theta_b$, $k_sJ\\theta_t$ from the relative rotations of :yref:`ScGeom6D`. "
+		"The bond breaks when $G_I/G_{Ic}+G_{II}/G_{IIc}\\ge1$ (Eq. 10), with $G_I=\\langle\\sigma\\rangle^2/(2k_n)$ and $G_{II}=\\tau^2/(2k_s)$; pure compression never breaks it. "
+		"A broken bond carries no tension and no cohesion: while its particles touch it is a frictional contact (normal stiffness, Coulomb friction), otherwise the interaction is removed.\n\n"
+		"With :yref:`O.trackEnergy<Omega.trackEnergy>`, ``bondElastic`` (stored in intact bonds), ``bondFracture`` (released at breaks, cumulative), ``contactElastic`` and ``contactFriction`` (crack faces) go into :yref:`O.energy<Omega.energy>`; without it no energy is computed.",
+		((bool,recordBreaks,false,,"Record every break in the ``break*`` lists; nothing is recorded otherwise."))
+		((bool,neverErase,false,,"Keep broken interactions whose particles do not touch (for another law acting on them)."))
+		((std::vector<int>,breakIter,,Attr::readonly,"Iteration of each recorded break [-]."))
+		((std::vector<Real>,breakTime,,Attr::readonly,"Time of each recorded break [s]."))
+		((std::vector<Vector3r>,breakPos,,Attr::readonly,"Contact point of each recorded break [m]."))
+		((std::vector<Vector3r>,breakNormal,,Attr::readonly,"Bond normal (from particle 1 to 2) at each recorded break [-]."))
+		((std::vector<Vector2i>,breakIds,,Attr::readonly,"Particle ids of each recorded break [-]."))
+		((std::vector<int>,breakRole,,Attr::readonly,"Role :yref:`id<ParallelBondRole.id>` of each recorded break [-]."))
+		((std::vector<Real>,breakGI,,Attr::readonly,"Mode I energy release rate $G_I$ at failure [J/m²]."))
+		((std::vector<Real>,breakGII,,Attr::readonly,"Mode II energy release rate $G_{II}$ at failure [J/m²]."))
+		((std::vector<Real>,breakEnergy,,Attr::readonly,"Elastic energy released by each break [J]."))
+		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
+		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))
+		((int,contactIx,-1,(Attr::hidden|Attr::noSave),"Index of ``contactElastic`` in :yref:`O.energy<Omega.energy>`."))
+		((int,frictionIx,-1,(Attr::hidden|Attr::noSave),"Index of ``contactFriction`` in :yref:`O.energy<Omega.energy>`."))
+		,
+		/* ctor */,
+		/* py */
+		.def("clearBreaks",&Law2_ScGeom_ParallelBondPhys_Brittle::clearBreaks,"Empty the break record.")
+	);
+	// clang-format on
+	FUNCTOR2D(ScGeom, ParallelBondPhys);
+	DECLARE_LOGGER;
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_ParallelBondPhys_Brittle);
+
+} // namespace yade

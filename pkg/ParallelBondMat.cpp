@@ -1,0 +1,7 @@
+#include "ParallelBondMat.hpp"
+
+namespace yade {
+
+YADE_PLUGIN((ParallelBondMat));
+
+} // namespace yade

@@ -1,0 +1,7 @@
+#include "ParallelBondPhys.hpp"
+
+namespace yade {
+
+YADE_PLUGIN((ParallelBondPhys));
+
+} // namespace yade

@@ -1,0 +1,32 @@
+// State of one parallel bond, or of the frictional contact left after it broke.
+#pragma once
+
+#include "ParallelBondRole.hpp"
+#include <pkg/dem/FrictPhys.hpp>
+
+namespace yade {
+
+class ParallelBondPhys : public FrictPhys {
+public:
+	virtual ~ParallelBondPhys() = default;
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParallelBondPhys,FrictPhys,
+		"Interaction physics of a parallel bond (paper section 2, Fig. 1-2) used by :yref:`Law2_ScGeom_ParallelBondPhys_Brittle`. "
+		"While :yref:`bonded<ParallelBondPhys.bonded>`, :yref:`kn<NormPhys.kn>` and :yref:`ks<NormShearPhys.ks>` hold the bond's stiffnesses $k_nA$, $k_sA$ [N/m] (so that :yref:`GlobalStiffnessTimeStepper` sees them) "
+		"and the shared parameters live in :yref:`role<ParallelBondPhys.role>`. After the bond broke, kn and ks are the crack-face contact stiffnesses and the interaction lasts only while the particles touch.",
+		((shared_ptr<ParallelBondRole>,role,,,"Role of the bond (shared by all bonds of the role)."))
+		((bool,bonded,false,,"Whether the bond is intact; false for a broken bond or a plain crack-face contact."))
+		((Real,initialPenetration,0.,,"Penetration depth when the bond was created [m]; the bond's opening is measured from it, so bonds between particles that do not touch (negative value) work the same."))
+		((Real,contactKn,0.,,"Normal stiffness of the crack-face contact after the bond broke [N/m]."))
+		((Real,contactKs,0.,,"Shear stiffness of the crack-face contact after the bond broke [N/m]."))
+		((Vector3r,bendingMoment,Vector3r::Zero(),,"Bending moment of the bond [N·m], as sustained by particle 2 (only for roles with :yref:`moments<ParallelBondRole.moments>`)."))
+		((Vector3r,twistingMoment,Vector3r::Zero(),,"Twisting moment of the bond [N·m], as sustained by particle 2 (only for roles with :yref:`moments<ParallelBondRole.moments>`)."))
+		,
+		createIndex();
+	);
+	// clang-format on
+	REGISTER_CLASS_INDEX(ParallelBondPhys, FrictPhys);
+};
+REGISTER_SERIALIZABLE(ParallelBondPhys);
+
+} // namespace yade
