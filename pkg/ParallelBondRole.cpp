@@ -37,6 +37,7 @@ Real ParallelBondRole::deriveEnergy(
 		return (k > 0) ? strength * strength / (2 * k) : energy;
 	}
 	check(energyName, energy, false);
+	if (strengthSet) check(strengthName, strength, k == 0);
 	const Real derived = math::sqrt(2 * k * energy);
 	if (strengthSet and energySet and math::abs(derived - strength) > 1e-9 * derived) {
 		throw std::invalid_argument(

@@ -36,7 +36,7 @@ public:
 		"Give either the fracture energies or the strengths: assigning :yref:`GIc<ParallelBondRole.GIc>` updates :yref:`sigmaC<ParallelBondRole.sigmaC>` and the other way round; changing :yref:`kn<ParallelBondRole.kn>` keeps the energy and updates the strength. "
 		"Invalid values (non-positive stiffness or energy, NaN) raise ValueError naming the attribute and leave the role unchanged.",
 		((std::string,name,"bond",,"Name of the role, e.g. ``fibre``, ``matrix``, ``primary``, ``softening``."))
-		((int,id,0,,"Integer tag of the role, written into the break record (:yref:`Law2_ScGeom_ParallelBondPhys_Brittle.breakRole`)."))
+		((int,id,0,,"Integer tag of the role, written into the break record (:yref:`Law2_ScGeom_ParallelBondPhys_Brittle.breakRole`) [-]."))
 		((Real,kn,1.2e12,Attr::triggerPostLoad,"Normal stiffness per unit area $k_n$ [Pa/m]; > 0."))
 		((Real,ks,1.2e12,Attr::triggerPostLoad,"Shear stiffness per unit area $k_s$ [Pa/m]; >= 0."))
 		((Real,GIc,643.,Attr::triggerPostLoad,"Mode I critical energy release rate $G_{Ic}$ [J/m²]; > 0 (``inf`` for a bond that cannot fail in tension)."))

@@ -1,0 +1,79 @@
+"""Small bonded scenes for the law tests: particles held by blockedDOFs, moved quasi-statically."""
+import math
+
+from yade import O, utils
+from yade.wrapper import (ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom6D,
+                          InteractionLoop, Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
+                          Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator, ParallelBondMat,
+                          ParallelBondRole)
+from yade.minieigenHP import Vector3
+
+# Particles far larger than the bond displacements (~1e-5 m), so that the small-strain
+# relations the tests compare with hold to ~1e-11 despite finite rotation of the bond axis.
+R = 5.0
+KN, KS, GIC, GIIC = 1.2e12, 0.5e12, 643.0, 856.0
+AREA = math.pi * R * R
+
+
+def role(**kw):
+    args = dict(kn=KN, ks=KS, GIc=GIC, GIIc=GIIC)
+    args.update(kw)
+    return ParallelBondRole(**args)
+
+
+def engines(bond_role, moments=False, damping=0.0):
+    """Engines of a bonded scene; returns (Ip2, Law2)."""
+    ip2 = Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys(bondRole=bond_role)
+    law = Law2_ScGeom_ParallelBondPhys_Brittle(recordBreaks=True)
+    # Bonds need the relative velocity at the contact point: YADE's default anti-ratcheting
+    # scaling would change the shear stiffness of bonds whose length is not R1 + R2.
+    ig2 = (Ig2_Sphere_Sphere_ScGeom6D if moments else Ig2_Sphere_Sphere_ScGeom)(avoidGranularRatcheting=False)
+    O.engines = [ForceResetter(), InteractionLoop([ig2], [ip2], [law]), NewtonIntegrator(damping=damping)]
+    return ip2, law
+
+
+def material():
+    return O.materials.append(ParallelBondMat(young=1e9, poisson=0.3, frictionAngle=0.5, density=1000))
+
+
+def add(pos, mat, fixed=True):
+    b = utils.sphere(tuple(pos), R, material=mat)
+    if fixed:
+        b.state.blockedDOFs = "xyzXYZ"
+    return O.bodies.append(b)
+
+
+def pair(bond_role, axis=(1, 0, 0), moments=False, length=2 * R):
+    """Two bonded particles along *axis*, *length* apart (touching by default); returns (law, normal)."""
+    n = Vector3(*axis).normalized()
+    mat = material()
+    add((0, 0, 0), mat)
+    add(length * n, mat)
+    ip2, law = engines(bond_role, moments)
+    utils.createInteraction(0, 1)
+    ip2.bondRole = None
+    O.dt = 1e-6
+    return law, n
+
+
+def displace(body_id, d):
+    """Move a body by *d* in one step, then take one step at rest, so forces match the position."""
+    b = O.bodies[body_id]
+    b.state.vel = Vector3(*d) / O.dt
+    O.step()
+    b.state.vel = Vector3(0, 0, 0)
+    O.step()
+
+
+def bond(i, j):
+    """The interaction between bodies i and j if it is real, else None."""
+    if not O.interactions.has(i, j):
+        return None
+    inter = O.interactions[i, j]
+    return inter if inter.isReal else None
+
+
+def tractions(inter):
+    """Normal (tension positive) and shear traction of a bond [Pa], computed in Python from its forces."""
+    n = inter.geom.normal
+    return -inter.phys.normalForce.dot(n) / AREA, inter.phys.shearForce.norm() / AREA
