@@ -7,31 +7,8 @@ from yade import O
 from yade.minieigenHP import Quaternion, Vector3
 
 import delam
-from bondscene import (AREA, GIC, GIIC, KN, KS, R, add, bond, displace, engines, material, pair,
-                       role, tractions)
-
-
-def load_until_break(body_id, direction, u_f):
-    """Load along *direction* up to the break, closing in on it geometrically.
-
-    Returns the criterion value (sigma/sigma_c)^2 + (tau/tau_c)^2 computed in Python from
-    the forces of the last intact state."""
-    r = O.interactions[0, 1].phys.role
-    e = Vector3(*direction).normalized()
-    u, last = 0.0, None
-    while True:
-        if last is None:
-            target = 0.5 * u_f
-        else:
-            s = 1.0 / math.sqrt(last)
-            target = u * (1 + 0.9 * (s - 1)) if s - 1 > 1e-8 else u * (1 + 2e-8)
-        displace(body_id, (target - u) * e)
-        u = target
-        inter = bond(0, 1)
-        if inter is None or not inter.phys.bonded:
-            return last
-        sigma, tau = tractions(inter)
-        last = (max(sigma, 0) / r.sigmaC) ** 2 + (tau / r.tauC) ** 2
+from delam.bondtest import (AREA, GIC, GIIC, KN, KS, R, add, bond, displace, engines, load_until_break,
+                            material, pair, role, tractions)
 
 
 def test_strengths_follow_from_energies():
@@ -87,7 +64,7 @@ def test_mixed_mode_failure_lies_on_the_ellipse():
         direction = math.cos(phi) * n + math.sin(phi) * t
         law, _ = pair(role())
         u_f = math.sqrt(2 / (KN * math.cos(phi) ** 2 / GIC + KS * math.sin(phi) ** 2 / GIIC))
-        last = load_until_break(1, direction, u_f)
+        last, _ = load_until_break(1, direction, u_f)
         rec = delam.break_record(law)
         assert len(rec["iter"]) == 1, phi
         assert 1 - 1e-6 < last < 1, phi

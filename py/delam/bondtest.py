@@ -1,4 +1,8 @@
-"""Small bonded scenes for the law tests: particles held by blockedDOFs, moved quasi-statically."""
+"""Small bonded scenes: particles held by blockedDOFs and moved quasi-statically.
+
+Used by the law tests and by ``scripts/bond_envelope.py``. Lengths in m, forces
+in N, stiffnesses per unit area in Pa/m, energies per unit area in J/m^2.
+"""
 import math
 
 from yade import O, utils
@@ -77,3 +81,27 @@ def tractions(inter):
     """Normal (tension positive) and shear traction of a bond [Pa], computed in Python from its forces."""
     n = inter.geom.normal
     return -inter.phys.normalForce.dot(n) / AREA, inter.phys.shearForce.norm() / AREA
+
+
+def load_until_break(body_id, direction, u_f):
+    """Load the pair along *direction* up to the break, closing in on it geometrically.
+
+    *u_f* is an estimate of the displacement at failure. Returns the criterion value
+    (sigma/sigma_c)^2 + (tau/tau_c)^2 computed from the forces of the last intact state,
+    and the tractions (sigma, tau) [Pa] of that state."""
+    r = O.interactions[0, 1].phys.role
+    e = Vector3(*direction).normalized()
+    u, last, sig_tau = 0.0, None, (0.0, 0.0)
+    while True:
+        if last is None:
+            target = 0.5 * u_f
+        else:
+            s = 1.0 / math.sqrt(last)
+            target = u * (1 + 0.9 * (s - 1)) if s - 1 > 1e-8 else u * (1 + 2e-8)
+        displace(body_id, (target - u) * e)
+        u = target
+        inter = bond(0, 1)
+        if inter is None or not inter.phys.bonded:
+            return last, sig_tau
+        sig_tau = tractions(inter)
+        last = (max(sig_tau[0], 0) / r.sigmaC) ** 2 + (sig_tau[1] / r.tauC) ** 2
