@@ -10,10 +10,10 @@ YADE_PLUGIN((AbiProbe));
 
 void AbiProbe::action()
 {
-	dt    = scene->dt;
-	iter  = scene->iter;
-	time  = scene->time;
-	found = false;
+	dt               = scene->dt;
+	iter             = scene->iter;
+	time             = scene->time;
+	found            = false;
 	const auto& body = Body::byId(bodyId, scene);
 	if (not body) return;
 	pos  = body->state->pos;

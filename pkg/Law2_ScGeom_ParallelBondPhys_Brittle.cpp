@@ -1,8 +1,8 @@
 #include "Law2_ScGeom_ParallelBondPhys_Brittle.hpp"
+#include <lib/base/LoggingUtils.hpp>
 #include <core/Interaction.hpp>
 #include <core/Omega.hpp>
 #include <core/Scene.hpp>
-#include <stdexcept>
 
 namespace yade {
 
@@ -127,20 +127,24 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::go(shared_ptr<IGeom>& ig, shared_ptr<
 		applyForces(geom, phys, I, false);
 		return true;
 	}
-	if (not phys.role) {
-		throw std::runtime_error(
-		        "ParallelBondPhys of interaction " + std::to_string(I->getId1()) + "-" + std::to_string(I->getId2()) + " is bonded but its role is None");
+	if (not phys.role) { // exceptions cannot leave the parallel loop: report and keep going as a contact
+		LOG_ERROR("interaction " << I->getId1() << "-" << I->getId2() << " is bonded but its role is None: treated as broken");
+		phys.bonded = false;
+		phys.kn     = phys.contactKn;
+		phys.ks     = phys.contactKs;
+		return go(ig, ip, I);
 	}
 	const ParallelBondRole& role    = *phys.role;
 	const auto              section = role.section(geom.radius1, geom.radius2);
 	phys.kn                         = role.kn * section.area;
 	phys.ks                         = role.ks * section.area;
 	elasticForces(geom, phys, role, section.area);
-	if (role.moments) {
-		const auto* geom6 = dynamic_cast<const ScGeom6D*>(&geom);
-		if (not geom6) throw std::runtime_error("ParallelBondRole '" + role.name + "' has moments: use Ig2_Sphere_Sphere_ScGeom6D");
-		elasticMoments(*geom6, phys, role, section);
-	}
+	const auto* geom6 = role.moments ? dynamic_cast<const ScGeom6D*>(&geom) : nullptr;
+	if (geom6) elasticMoments(*geom6, phys, role, section);
+	else if (role.moments)
+		LOG_ERROR_ONCE(
+		        "ParallelBondRole '" << role.name
+		                             << "' has moments but the geometry is not ScGeom6D: moments ignored (use Ig2_Sphere_Sphere_ScGeom6D)");
 	if (role.breakable) {
 		const Release g = release(geom, phys, role, section);
 		if (g.GI / role.GIc + g.GII / role.GIIc >= 1) { // Eq. 10
@@ -150,7 +154,7 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::go(shared_ptr<IGeom>& ig, shared_ptr<
 		}
 	}
 	if (scene->trackEnergy) scene->energy->add(storedEnergy(phys, role, section), "bondElastic", elasticIx, /*reset*/ true);
-	applyForces(geom, phys, I, role.moments);
+	applyForces(geom, phys, I, geom6 != nullptr);
 	return true;
 }
 

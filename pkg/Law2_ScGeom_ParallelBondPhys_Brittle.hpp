@@ -30,6 +30,8 @@ public:
 		"for roles with :yref:`moments<ParallelBondRole.moments>` also bending and twisting moments $k_nI\\theta_b$, $k_sJ\\theta_t$ from the relative rotations of :yref:`ScGeom6D`. "
 		"The bond breaks when $G_I/G_{Ic}+G_{II}/G_{IIc}\\ge1$ (Eq. 10), with $G_I=\\langle\\sigma\\rangle^2/(2k_n)$ and $G_{II}=\\tau^2/(2k_s)$; pure compression never breaks it. "
 		"A broken bond carries no tension and no cohesion: while its particles touch it is a frictional contact (normal stiffness, Coulomb friction), otherwise the interaction is removed.\n\n"
+		"Bonds need the relative velocity at the contact point: give the scene's :yref:`Ig2_Sphere_Sphere_ScGeom` :yref:`avoidGranularRatcheting<Ig2_Sphere_Sphere_ScGeom.avoidGranularRatcheting>` = False "
+		"(otherwise the shear increment of a bond whose length $L$ differs from $R_1+R_2$ is scaled by $(R_1+R_2)/L$); ``delam.check_engines()`` checks it.\n\n"
 		"With :yref:`O.trackEnergy<Omega.trackEnergy>`, ``bondElastic`` (stored in intact bonds), ``bondFracture`` (released at breaks, cumulative), ``contactElastic`` and ``contactFriction`` (crack faces) go into :yref:`O.energy<Omega.energy>`; without it no energy is computed.",
 		((bool,recordBreaks,false,,"Record every break in the ``break*`` lists; nothing is recorded otherwise."))
 		((bool,neverErase,false,,"Keep broken interactions whose particles do not touch (for another law acting on them)."))

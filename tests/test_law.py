@@ -243,3 +243,15 @@ def test_bad_input_is_refused_and_leaves_the_scene_usable(attr, value):
         role(**{attr: value})
     displace(1, 1e-6 * n)
     assert tractions(bond(0, 1))[0] * AREA == pytest.approx(KN * AREA * 1e-6, rel=1e-9)
+
+
+
+def test_anti_ratcheting_kinematics_are_refused():
+    law, n = pair(role())
+    delam.check_engines()
+    O.engines[1].geomDispatcher.functors[0].avoidGranularRatcheting = True
+    with pytest.raises(ValueError, match="avoidGranularRatcheting"):
+        delam.check_engines()
+    O.engines[1].geomDispatcher.functors[0].avoidGranularRatcheting = False
+    with pytest.raises(ValueError, match="moments"):
+        delam.check_engines(roles=[role(moments=True)])

@@ -6,11 +6,10 @@ in N, stiffnesses per unit area in Pa/m, energies per unit area in J/m^2.
 import math
 
 from yade import O, utils
-from yade.wrapper import (ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom6D,
-                          InteractionLoop, Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
-                          Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator, ParallelBondMat,
-                          ParallelBondRole)
+from yade.wrapper import ParallelBondMat, ParallelBondRole
 from yade.minieigenHP import Vector3
+
+from delam.engines import bond_engines
 
 # Particles far larger than the bond displacements (~1e-5 m), so that the small-strain
 # relations the tests compare with hold to ~1e-11 despite finite rotation of the bond axis.
@@ -26,13 +25,8 @@ def role(**kw):
 
 
 def engines(bond_role, moments=False, damping=0.0):
-    """Engines of a bonded scene; returns (Ip2, Law2)."""
-    ip2 = Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys(bondRole=bond_role)
-    law = Law2_ScGeom_ParallelBondPhys_Brittle(recordBreaks=True)
-    # Bonds need the relative velocity at the contact point: YADE's default anti-ratcheting
-    # scaling would change the shear stiffness of bonds whose length is not R1 + R2.
-    ig2 = (Ig2_Sphere_Sphere_ScGeom6D if moments else Ig2_Sphere_Sphere_ScGeom)(avoidGranularRatcheting=False)
-    O.engines = [ForceResetter(), InteractionLoop([ig2], [ip2], [law]), NewtonIntegrator(damping=damping)]
+    """Set O.engines for a bonded scene that records breaks; returns (Ip2, Law2)."""
+    O.engines, ip2, law = bond_engines(bond_role, moments=moments, damping=damping, record_breaks=True)
     return ip2, law
 
 
