@@ -45,8 +45,25 @@ long LatticeBuilder::addBonds(const std::vector<int>& ids1, const std::vector<in
 {
 	if (ids1.size() != ids2.size()) throw std::invalid_argument("addBonds: ids1 and ids2 differ in length");
 	if (not role) throw std::invalid_argument("addBonds: role is None");
+	Scene*           scene = Omega::instance().getScene().get();
+	InteractionLoop* loop  = nullptr;
+	for (const auto& engine : scene->engines) {
+		if ((loop = dynamic_cast<InteractionLoop*>(engine.get()))) break;
+	}
+	if (not loop) throw std::invalid_argument("addBonds: O.engines has no InteractionLoop");
+	const auto nBodies = Body::id_t(scene->bodies->size());
+	// As InteractionLoop::createExplicitInteraction, with the dispatchers looked up once.
 	for (size_t k = 0; k < ids1.size(); k++) {
-		const auto interaction = InteractionLoop::createExplicitInteraction(ids1[k], ids2[k], /*force*/ true, /*virtualI*/ false);
+		if (ids1[k] < 0 or ids2[k] < 0 or ids1[k] >= nBodies or ids2[k] >= nBodies or ids1[k] == ids2[k])
+			throw std::invalid_argument("addBonds: invalid pair " + std::to_string(ids1[k]) + ", " + std::to_string(ids2[k]));
+		const auto& b1 = Body::byId(ids1[k], scene);
+		const auto& b2 = Body::byId(ids2[k], scene);
+		if (scene->interactions->found(ids1[k], ids2[k]))
+			throw std::invalid_argument("addBonds: bodies " + std::to_string(ids1[k]) + " and " + std::to_string(ids2[k]) + " already interact");
+		auto interaction = loop->geomDispatcher->explicitAction(b1, b2, /*force*/ true);
+		loop->physDispatcher->explicitAction(b1->material, b2->material, interaction);
+		interaction->iterMadeReal = scene->iter;
+		scene->interactions->insert(interaction);
 		Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys::bond(*interaction, role);
 	}
 	return long(ids1.size());

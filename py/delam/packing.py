@@ -128,7 +128,7 @@ def _check_inputs(length, width, arm_thickness, layers, a0, ply, interface):
 
 
 def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interface=Interface(),
-             groups=None, interlayer_stiffness=None, damping=0.0):
+             groups=None, interlayer_stiffness=None, damping=0.0, arms=2):
     """Build the laminate in the current (empty) scene and return a ``Laminate``.
 
     Particles of diameter d = arm_thickness / layers sit in 2*layers hexagonal layers; layer k
@@ -158,10 +158,15 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
     *groups*: ``{name: (xmin, xmax, arm)}`` with arm ``'lower'``, ``'upper'`` or ``'both'``;
     particles with xmin <= x <= xmax in that arm form the group (index array in
     ``Laminate.groups[name]``, groupMask bit in ``Laminate.masks[name]``).
+
+    *arms* = 1 builds the lower arm alone (a plain ply stack, e.g. the calibration cantilever);
+    no interface is made then. *damping* is NewtonIntegrator's local damping [-].
     """
     if len(O.bodies):
         raise ValueError("generate needs an empty scene (O.reset() first)")
     d = _check_inputs(length, width, arm_thickness, layers, a0, ply, interface)
+    if arms not in (1, 2):
+        raise ValueError(f"arms must be 1 or 2, got {arms!r}")
     groups = groups or {}
     for name, spec in groups.items():
         if len(spec) != 3 or spec[2] not in ("lower", "upper", "both") or not spec[0] <= spec[1]:
@@ -172,7 +177,7 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
     row = SQRT3 / 2 * d
     nx = int(round(length / d))
     ny = int(math.floor((width - d) / row + 1e-9)) + 1
-    nz = 2 * layers
+    nz = arms * layers
     idx = _grid(nx, ny, nz)
     kk, jj, ii = np.meshgrid(np.arange(nz), np.arange(ny), np.arange(nx), indexing="ij")
     x = d / 4 + ii * d + (jj % 2) * d / 2
@@ -226,11 +231,13 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
         fibre, matrix = _in_plane_pairs(idx[k])
         bonds["fibre"].append(fibre)
         bonds["matrix"].append(matrix)
-    for k in list(range(layers - 1)) + list(range(layers, nz - 1)):
+    for k in [k for k in range(nz - 1) if k != layers - 1]:
         bonds["thickness"].append(np.stack([idx[k].ravel(), idx[k + 1].ravel()], 1))
     bonds = {name: np.concatenate(v) if v else np.zeros((0, 2), int) for name, v in bonds.items()}
 
     # Interface bonds across z = arm_thickness, none over the pre-crack.
+    if arms == 1:
+        return _create(lam, pos, masks, r, mat, bonds)
     low, up = idx[layers - 1], idx[layers]
     ks = interface.ks if interface.ks is not None else interface.kn
     gIIc = interface.GIIc if interface.GIIc is not None else interface.GIc
@@ -260,8 +267,13 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
             bonds[name] = soft[count == m]
         bonds["primary"] = primary
 
+    return _create(lam, pos, masks, r, mat, bonds)
+
+
+def _create(lam, pos, masks, radius, mat, bonds):
+    """Spheres and bonds into the scene, in C++."""
     builder = LatticeBuilder()
-    first = builder.addSpheres(pos.ravel().tolist(), r, mat, masks.tolist())
+    first = builder.addSpheres(pos.ravel().tolist(), radius, mat, masks.tolist())
     lam.ids = np.arange(first, first + len(pos))
     for name, pairs in bonds.items():
         builder.addBonds((pairs[:, 0] + first).tolist(), (pairs[:, 1] + first).tolist(), lam.roles[name])

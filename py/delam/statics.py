@@ -1,0 +1,98 @@
+"""Linear statics of the bonded lattice: the small-displacement limit of what the DEM converges to.
+
+Assembles the stiffness matrix of every intact ``ParallelBondPhys`` in the scene (6 DOFs per
+particle: displacement and rotation), with the same kinematics as
+``Law2_ScGeom_ParallelBondPhys_Brittle``: normal and shear springs acting on the relative
+displacement at the contact point, and for roles with moments bending k_n I and twisting k_s J
+springs on the relative rotation. Solving it gives the static response of a quasi-static DEM
+run in seconds, so that the calibration can be checked on full-size specimens.
+"""
+import math
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.linalg import spsolve
+from yade import O
+
+
+def _skew(v):
+    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def stiffness_matrix():
+    """Sparse 6N x 6N stiffness matrix of the intact bonds [N/m, N, N m]."""
+    rows, cols, vals = [], [], []
+    eye = np.eye(3)
+    for i in O.interactions:
+        phys = i.phys
+        if not getattr(phys, "bonded", False):
+            continue
+        role = phys.role
+        p1, p2 = np.array(O.bodies[i.id1].state.pos), np.array(O.bodies[i.id2].state.pos)
+        n = np.array(i.geom.normal)
+        cp = np.array(i.geom.contactPoint)
+        rb = role.radiusMultiplier * min(i.geom.refR1, i.geom.refR2)
+        area = math.pi * rb * rb
+        nn = np.outer(n, n)
+        spring = role.kn * area * nn + role.ks * area * (eye - nn)
+        # relative displacement at the contact point: u2 + th2 x b2 - u1 - th1 x b1
+        b = np.hstack([-eye, _skew(cp - p1), eye, -_skew(cp - p2)])
+        k = b.T @ spring @ b
+        if role.moments:
+            inertia = 0.25 * area * rb * rb
+            rot = role.kn * inertia * (eye - nn) + role.ks * 2 * inertia * nn
+            br = np.hstack([np.zeros((3, 3)), -eye, np.zeros((3, 3)), eye])
+            k += br.T @ rot @ br
+        dofs = np.r_[6 * i.id1:6 * i.id1 + 6, 6 * i.id2:6 * i.id2 + 6]
+        rows.append(np.repeat(dofs, 12))
+        cols.append(np.tile(dofs, 12))
+        vals.append(k.ravel())
+    n_dof = 6 * len(O.bodies)
+    return coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(n_dof, n_dof)).tocsr()
+
+
+def prescribed_displacement_reaction(fixed, moved, displacement):
+    """Static solve with particles *fixed* (all 6 DOFs held) and particles *moved* by the vector
+    *displacement* [m]: only its non-zero components are held (as a velocity imposed along one
+    axis in the DEM), the other translations and the rotations are free, as for every other particle.
+
+    Returns (reaction force on the moved particles [N] as a 3-vector, displacement field N x 6).
+    """
+    k = stiffness_matrix()
+    n_dof = k.shape[0]
+    u = np.zeros(n_dof)
+    held = np.zeros(n_dof, bool)
+    fixed, moved = np.asarray(fixed, int), np.asarray(moved, int)
+    for a in range(6):
+        held[6 * fixed + a] = True
+    for a in range(3):
+        if displacement[a] != 0:
+            held[6 * moved + a] = True
+            u[6 * moved + a] = displacement[a]
+    free = ~held
+    rhs = -k[free][:, held] @ u[held]
+    u[free] = spsolve(k[free][:, free].tocsc(), rhs)
+    force = k @ u
+    reaction = np.array([force[6 * moved + a].sum() for a in range(3)])
+    return reaction, u.reshape(-1, 6)
+
+
+def load_response(fixed, loaded, total_force):
+    """Static solve with particles *fixed* (all 6 DOFs held) and the force vector *total_force* [N]
+    shared equally by the particles *loaded*; returns (mean displacement of the loaded particles [m]
+    as a 3-vector, displacement field N x 6)."""
+    k = stiffness_matrix()
+    n_dof = k.shape[0]
+    fixed, loaded = np.asarray(fixed, int), np.asarray(loaded, int)
+    held = np.zeros(n_dof, bool)
+    for a in range(6):
+        held[6 * fixed + a] = True
+    f = np.zeros(n_dof)
+    for a in range(3):
+        f[6 * loaded + a] = total_force[a] / len(loaded)
+    u = np.zeros(n_dof)
+    free = ~held
+    u[free] = spsolve(k[free][:, free].tocsc(), f[free])
+    u = u.reshape(-1, 6)
+    return u[loaded, :3].mean(axis=0), u
