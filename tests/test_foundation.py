@@ -4,13 +4,13 @@ import re
 import pytest
 from yade import O, utils
 from yade.wrapper import (AbiProbe, ForceResetter, Ig2_Sphere_Sphere_ScGeom, InteractionLoop,
-                          Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
+                          Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys, LatticeBuilder,
                           Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator,
                           ParallelBondMat, ParallelBondPhys, ParallelBondRole)
 
 OUR_CLASSES = [ParallelBondRole, ParallelBondMat, ParallelBondPhys,
                Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
-               Law2_ScGeom_ParallelBondPhys_Brittle, AbiProbe]
+               Law2_ScGeom_ParallelBondPhys_Brittle, AbiProbe, LatticeBuilder]
 
 
 def two_bonded_spheres():
@@ -69,7 +69,10 @@ def test_every_class_and_attribute_is_documented_with_a_unit(cls):
     assert len(cls.__doc__ or "") > 80
     own = set(cls().dict()) - set(cls.__base__().dict()) if cls.__base__.__name__ != "Serializable" \
         else set(cls().dict())
-    assert own or cls is ParallelBondMat
+    assert own or cls in (ParallelBondMat, LatticeBuilder)
+    for method in ("addSpheres", "addBonds", "bond", "clearBreaks"):
+        if hasattr(cls, method):
+            assert len(getattr(cls, method).__doc__ or "") > 60, method
     for name in own:
         doc = getattr(cls, name).__doc__ or ""
         assert len(doc.split(":ydefault:")[0].strip()) > 10, f"{cls.__name__}.{name} is not documented"
