@@ -6,7 +6,7 @@ import pytest
 from yade import O
 from yade.minieigenHP import Vector3
 
-from delam import packing
+from delam import packing, split
 from delam.calibration import effective_moduli, ply_stiffness
 from delam.packing import Interface, Ply
 
@@ -67,7 +67,8 @@ def test_every_bond_has_the_length_its_role_says():
 
 
 def test_seven_bond_energy_per_particle_is_the_fracture_energy():
-    lam = small("seven-bond", a0=4 * D)
+    lam = packing.generate(length=12 * D, width=4 * D, arm_thickness=3 * D, layers=3, a0=4 * D, ply=PLY,
+                           interface=Interface(model="seven-bond", split="paper"))
     a_p = (12 * D / lam.nx) * (4 * D / lam.ny)
     energy = {}
     for i in O.interactions:
@@ -80,7 +81,7 @@ def test_seven_bond_energy_per_particle_is_the_fracture_energy():
     assert sorted(energy) == sorted(int(i) for i in lower_top if x[i] >= 4 * D)
     g = np.array(list(energy.values())) / a_p
     assert np.allclose(g, 643.0, rtol=1e-12)  # edges and crack front included
-    g1, gi = packing.split_energy(643.0, 4, 8)
+    g1, gi = split.paper(643.0, 4, 8)
     assert g1 == pytest.approx(4 * 2 ** 4 * gi) and g1 + 6 * gi == pytest.approx(643.0)
 
 

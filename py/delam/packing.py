@@ -12,6 +12,7 @@ import numpy as np
 from yade import O
 from yade.wrapper import LatticeBuilder, ParallelBondMat, ParallelBondRole
 
+from delam import split
 from delam.calibration import check_positive, ply_stiffness
 from delam.engines import bond_engines
 
@@ -41,6 +42,9 @@ class Interface:
     *kn*, *ks*: stiffness per unit area of every interface bond [Pa/m] (*ks* defaults to *kn*).
     *GIc*, *GIIc*: fracture energies of the interface [J/m^2] (*GIIc* defaults to *GIc*).
     *A*, *B*: power law G_1 = A (L_i/L_1)^B G_i of the seven-bond energy split (Eq. 12).
+    *split*: ``energy`` (default) gives the softening bonds the fracture energies for which pure
+    opening and pure sliding release 6 G_i per particle (``delam.split.corrected``); ``paper``
+    gives them G_i itself (Eqs. 11-12 as published).
     """
     model: str = "seven-bond"
     kn: float = 1.2e12
@@ -49,6 +53,7 @@ class Interface:
     GIIc: float = None
     A: float = 4.0
     B: float = 8.0
+    split: str = "energy"
 
 
 @dataclass
@@ -76,10 +81,6 @@ class Laminate:
         return sum(self.bond_counts.values())
 
 
-def split_energy(G, A, B, ratio=math.sqrt(2.0)):
-    """Seven-bond energy split (Eqs. 11-12): G = G_1 + 6 G_i, G_1 = A ratio^B G_i; returns (G_1, G_i)."""
-    gi = G / (A * ratio ** B + 6)
-    return A * ratio ** B * gi, gi
 
 
 def _grid(nx, ny, nz):
@@ -124,6 +125,8 @@ def _check_inputs(length, width, arm_thickness, layers, a0, ply, interface):
     check_positive("interface.A", interface.A)
     if not math.isfinite(interface.B):
         raise ValueError(f"interface.B must be finite, got {interface.B!r}")
+    if interface.split not in ("energy", "paper"):
+        raise ValueError(f"interface.split must be 'energy' or 'paper', got {interface.split!r}")
     return d
 
 
@@ -153,7 +156,8 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
     and G_c = G_1 + 6 G_i (Eqs. 11-12, mode I and mode II alike). A particle at an edge of the
     specimen or at the pre-crack front has m < 6; its softening bonds then take
     G_i' = 6 G_i / m, so that every particle's share of interface still releases G_c per unit
-    area while the primary bonds stay uniform.
+    area while the primary bonds stay uniform. With ``interface.split = 'energy'`` (default) G_i are the
+    corrected softening energies of ``delam.split.corrected``.
 
     *groups*: ``{name: (xmin, xmax, arm)}`` with arm ``'lower'``, ``'upper'`` or ``'both'``;
     particles with xmin <= x <= xmax in that arm form the group (index array in
@@ -249,8 +253,11 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
         lam.roles["primary"] = role("primary", interface.kn * a_p, ks * a_p, mult, GIc=interface.GIc, GIIc=gIIc)
         bonds["primary"] = primary
     else:
-        g1, gi = split_energy(interface.GIc, interface.A, interface.B)
-        g1s, gis = split_energy(gIIc, interface.A, interface.B)
+        if interface.split == "paper":
+            g1, gi = split.paper(interface.GIc, interface.A, interface.B)
+            g1s, gis = split.paper(gIIc, interface.A, interface.B)
+        else:
+            g1, g1s, gi, gis = split.corrected(interface.GIc, gIIc, interface.A, interface.B, interface.kn, ks)
         lam.roles["primary"] = role("primary", interface.kn * a_p, ks * a_p, mult, GIc=g1, GIIc=g1s)
         lf, lm = _in_plane_pairs(low)
         uf, um = _in_plane_pairs(up)
