@@ -83,6 +83,11 @@ class Laminate:
 
 
 
+def grid_size(length, width, d):
+    """(nx, ny): particles per row and rows per layer for a specimen of *length* x *width* [m]."""
+    return int(round(length / d)), int(math.floor((width - d) / (SQRT3 / 2 * d) + 1e-9)) + 1
+
+
 def _grid(nx, ny, nz):
     return np.arange(nx * ny * nz).reshape(nz, ny, nx)
 
@@ -179,8 +184,7 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
         check_positive("interlayer_stiffness", interlayer_stiffness)
 
     row = SQRT3 / 2 * d
-    nx = int(round(length / d))
-    ny = int(math.floor((width - d) / row + 1e-9)) + 1
+    nx, ny = grid_size(length, width, d)
     nz = arms * layers
     idx = _grid(nx, ny, nz)
     kk, jj, ii = np.meshgrid(np.arange(nz), np.arange(ny), np.arange(nx), indexing="ij")
@@ -288,9 +292,11 @@ def _create(lam, pos, masks, radius, mat, bonds):
     return lam
 
 
-def stable_dt(lam, safety=0.3):
+def stable_dt(lam, safety=0.6):
     """A time step [s] below the critical one of the lattice: *safety* x sqrt(m / k) over
-    translation (sum of the bond stiffnesses a particle can have) and rotation."""
+    translation and rotation, k the sum of the bond stiffnesses a particle can have. By
+    Gershgorin's bound the highest frequency is at most sqrt(2 k / m), so the critical step
+    2/omega_max is at least sqrt(2 m / k): the default keeps 42% below that bound."""
     b = O.bodies[int(lam.ids[0])]
     m, inertia, r = b.state.mass, b.state.inertia[0], b.shape.radius
     k_t, k_r = 0.0, 0.0

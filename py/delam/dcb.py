@@ -1,0 +1,215 @@
+"""Double cantilever beam (mode I, ASTM D5528 / ISO 15024) with the parallel-bond interface.
+
+Coordinates as in ``delam.packing``: x from the loaded end, the pre-crack from the load line
+(the centroid of the loaded particles' x) to a0. Boundary conditions: the particles of the
+first column of each arm (x <= d, all layers) move apart along z at the opening rate (half
+each), free in x, y and in rotation, like the hinges of the standard; nothing else is held.
+The load P is the force those particles transmit, the displacement the opening of the two
+load points (total of both arms). A model narrower than the specimen (``model_width``) is a
+slice of it: its forces are scaled by width / model_width.
+"""
+import math
+import time
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+from yade import O, utils
+
+from delam import lefm, packing, runner
+from delam.packing import Interface, Ply
+
+D_ROWS = math.sqrt(3) / 2
+
+
+@dataclass(frozen=True)
+class DCBParams:
+    """DCB parameters (SI units). Defaults are the paper's (section 4)."""
+    length: float = 0.18           # m
+    width: float = 0.010           # m, the specimen's (the paper halved the 20 mm specimen)
+    model_width: float = None      # m, the simulated slice (None: the whole width)
+    thickness: float = 3.24e-3     # m, 2h
+    a0: float = 0.05               # m, from the load line
+    layers: int = 3                # representative layers per arm
+    E1: float = 130e9              # Pa
+    E2: float = 6.5e9              # Pa
+    G12: float = 2.7e9             # Pa
+    density: float = 1550.0        # kg/m^3
+    GIc: float = 643.0             # J/m^2
+    GIIc: float = None             # J/m^2 (None: GIc)
+    model: str = "seven-bond"
+    A: float = 4.0
+    B: float = 8.0
+    kn: float = 1.2e12             # Pa/m, interface stiffness
+    split: str = "energy"
+    rate: float = 0.1              # m/s, opening rate of the two load points together
+    damping: float = 0.0           # NewtonIntegrator local damping [-]
+    target: float = 12e-3          # m, final opening
+    dt_safety: float = 0.6         # fraction of sqrt(m/k) (packing.stable_dt)
+    interval: int = 500            # steps between samples
+    track_energy: bool = False
+    vtk: str = ""                  # VTK file prefix ("" = no VTK output)
+    vtk_interval: int = 20000
+
+
+#: Named presets: ``paper`` is the paper's setup; ``fast`` a thin slice (two rows of particles)
+#: loaded faster with some damping, a real DCB that runs in minutes (doc/tutorial.md).
+PRESETS = {
+    "paper": {},
+    "fast": dict(model_width=2 * 0.54e-3, rate=1.5, damping=0.2),
+}
+
+
+def params(preset="paper", **overrides):
+    """DCBParams of a preset with *overrides*."""
+    if preset not in PRESETS:
+        raise ValueError(f"preset must be one of {sorted(PRESETS)}, got {preset!r}")
+    return replace(DCBParams(), **{**PRESETS[preset], **overrides})
+
+
+class DCB:
+    """A DCB scene: build it, run it, post-process it."""
+
+    def __init__(self, p):
+        self.p = p
+        h = p.thickness / 2
+        self.d = h / p.layers
+        model_width = p.model_width or p.width
+        nx, ny = packing.grid_size(p.length, model_width, self.d)
+        x_load = self.d / 2 if ny > 1 else self.d / 4
+        O.reset()
+        self.lam = packing.generate(
+            p.length, model_width, h, layers=p.layers, a0=x_load + p.a0,
+            ply=Ply(p.E1, p.E2, p.G12, p.density),
+            interface=Interface(model=p.model, kn=p.kn, GIc=p.GIc, GIIc=p.GIIc, A=p.A, B=p.B, split=p.split),
+            groups={"load_upper": (0, self.d, "upper"), "load_lower": (0, self.d, "lower")}, damping=p.damping)
+        self.scale = p.width / model_width
+        self.upper = [int(i) for i in self.lam.groups["load_upper"]]
+        self.lower = [int(i) for i in self.lam.groups["load_lower"]]
+        for ids, sign in ((self.upper, 1), (self.lower, -1)):
+            for i in ids:
+                O.bodies[i].state.blockedDOFs = "z"
+                O.bodies[i].state.vel = (0, 0, sign * p.rate / 2)
+        self.lam.law.recordBreaks = True
+        O.trackEnergy = p.track_energy
+        O.dt = packing.stable_dt(self.lam, p.dt_safety)
+        self.gap0 = self._gap()
+        self.target = p.target
+        n_soft = sum(v for k, v in self.lam.bond_counts.items() if k.startswith("softening"))
+        self.bonded_length = p.length - x_load - p.a0
+        self.n_primary, self.n_soft = self.lam.bond_counts["primary"], n_soft
+        self.theory = {c: lefm.DCB(p.E1, p.E2, p.G12, h, p.width, p.a0, p.GIc, corrected=(c == "CBT"))
+                       for c in ("SBT", "CBT")}
+        if p.vtk:
+            self._add_vtk()
+
+    def _gap(self):
+        z = lambda ids: np.mean([O.bodies[i].state.pos[2] for i in ids])
+        return z(self.upper) - z(self.lower)
+
+    def displacement(self):
+        return self._gap() - self.gap0
+
+    def load(self):
+        up = -sum(O.forces.f(i)[2] for i in self.upper)
+        low = sum(O.forces.f(i)[2] for i in self.lower)
+        return 0.5 * (up + low) * self.scale
+
+    def broken_counts(self):
+        roles = np.asarray(self.lam.law.breakRole, int)
+        return (int(np.count_nonzero(roles == packing.ROLE_IDS["primary"])),
+                int(np.count_nonzero(roles == packing.ROLE_IDS["softening"])))
+
+    def crack_lengths(self):
+        """Area-equivalent crack lengths [m] of the primary and the softening fronts, from the load line."""
+        n1, n2 = self.broken_counts()
+        return (self.p.a0 + n1 / self.n_primary * self.bonded_length,
+                self.p.a0 + (n2 / self.n_soft * self.bonded_length if self.n_soft else 0.0))
+
+    def kinetic_energy(self):
+        return utils.kineticEnergy()
+
+    def _add_vtk(self):
+        from yade.wrapper import PyRunner
+        import builtins
+        from yade import export
+        vtk = export.VTKExporter(self.p.vtk)
+        builtins.delam_vtk = vtk
+
+        O.engines = O.engines + [PyRunner(iterPeriod=self.p.vtk_interval, command=(
+            "delam_vtk.exportSpheres(what=dict(arm='2 if b.groupMask & 4 else 1', dispZ='b.state.displ()[2]'));"
+            "delam_vtk.exportInteractions(what=dict(role='i.phys.role.id if i.phys.bonded else 0', "
+            "bonded='int(i.phys.bonded)', force='i.phys.normalForce.norm()'))"))]
+
+    # --- post-processing ---------------------------------------------------------------------
+    def summary(self, table, wall):
+        disp, load = table[:, 0], table[:, 1]
+        k = int(np.argmax(load))
+        p_peak, d_peak = load[k], disp[k]
+        cbt = self.theory["CBT"]
+        p_c, d_c = cbt.peak
+        early = (disp > 0.05 * d_peak) & (disp < 0.5 * d_peak)
+        stiff = np.polyfit(disp[early], load[early], 1)[0] if np.count_nonzero(early) > 2 else math.nan
+        prop = disp >= 1.3 * d_peak
+        ref = cbt.propagation_load(disp[prop] * 1e-3)
+        rms = math.sqrt(np.mean((load[prop] / ref - 1) ** 2)) if np.any(prop) else math.nan
+        return dict(peak_load=p_peak, peak_displacement=d_peak, peak_load_error=p_peak / p_c - 1,
+                    peak_displacement_error=d_peak / (d_c * 1e3) - 1, stiffness=stiff,
+                    stiffness_error=stiff / (cbt.initial_stiffness / 1e3) - 1, propagation_rms=rms,
+                    wall=wall, steps=O.iter, particles=self.lam.n_particles, bonds=self.lam.n_bonds)
+
+    def plot(self, table, path):
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+        ax1.plot(table[:, 0], table[:, 1], "C3-", lw=1.2, label=f"DEM ({self.p.model}, {self.p.layers} layers)")
+        dmax = max(self.target, table[-1, 0] * 1e-3)
+        for name, style in (("SBT", "k:"), ("CBT", "k--")):
+            dd, pp = self.theory[name].curve(dmax)
+            ax1.plot(dd * 1e3, pp, style, label=f"LEFM {name}")
+        ax1.set_xlabel("opening displacement (mm)")
+        ax1.set_ylabel(f"load (N), width {self.p.width * 1e3:g} mm")
+        ax1.set_title("DCB: load against opening")
+        ax1.legend()
+        ax2.plot(table[:, 0], table[:, 2], "C0-", label="primary-bond front")
+        if self.n_soft:
+            ax2.plot(table[:, 0], table[:, 3], "C0--", label="softening-bond front")
+        dd = np.linspace(0, dmax, 200)
+        ax2.plot(dd * 1e3, self.theory["CBT"].crack_length(dd) * 1e3, "k--", label="LEFM CBT")
+        ax2.set_xlabel("opening displacement (mm)")
+        ax2.set_ylabel("crack length from the load line (mm)")
+        ax2.set_title("DCB: crack growth")
+        ax2.legend()
+        fig.tight_layout()
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        return path
+
+
+def run_dcb(p, prefix="dcb", quiet=False):
+    """Build, run and post-process a DCB; writes PREFIX.csv, PREFIX.png, PREFIX-breaks.csv and
+    returns (DCB, table, summary dict)."""
+    t0 = time.time()
+    test = DCB(p)
+    rec = runner.Recorder(test, interval=p.interval, quiet=quiet)
+    if not quiet:
+        print(f"DCB: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
+              f"{p.target / p.rate / O.dt:.3g} steps to {p.target * 1e3:g} mm", flush=True)
+    runner.run(test, rec)
+    wall = time.time() - t0
+    table = rec.table
+    rec.write_csv(prefix + ".csv")
+    runner.write_breaks(test.lam.law, prefix + "-breaks.csv")
+    test.plot(table, prefix + ".png")
+    return test, table, test.summary(table, wall)
+
+
+def summary_line(s):
+    return (f"DCB summary: peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
+            f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
+            f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
+            f"propagation RMS {100 * s['propagation_rms']:.1f}%, wall {s['wall']:.0f} s, {s['steps']} steps, "
+            f"{s['particles']} particles, {s['bonds']} bonds")
+
+
+__all__ = ["DCBParams", "PRESETS", "params", "DCB", "run_dcb", "summary_line", "asdict"]

@@ -1,0 +1,65 @@
+"""LEFM and beam-theory references for the delamination tests (../shared/reference/lefm-references.md).
+
+Simple beam theory (SBT) and corrected beam theory (CBT, crack length a + Delta with the
+root-rotation correction of Hashemi, Kinloch and Williams). SI units: m, N, Pa, J/m^2.
+"""
+import math
+
+import numpy as np
+
+
+def root_rotation(E11, E22, G13, h):
+    """Crack-length corrections (Delta_I, Delta_II) [m] for arm thickness *h* [m]."""
+    gamma = 1.18 * math.sqrt(E11 * E22) / G13
+    chi = math.sqrt(E11 / (11 * G13) * (3 - 2 * (gamma / (1 + gamma)) ** 2))
+    return chi * h, 0.42 * chi * h
+
+
+class DCB:
+    """Double cantilever beam: arm thickness *h*, width *B*, pre-crack *a0* (from the load line)."""
+
+    def __init__(self, E11, E22, G13, h, B, a0, GIc, corrected=True):
+        self.E, self.h, self.B, self.a0, self.G = E11, h, B, a0, GIc
+        self.delta_I = root_rotation(E11, E22, G13, h)[0] if corrected else 0.0
+
+    def compliance(self, a):
+        """Load-line compliance [m/N] for crack length *a* [m] (total opening of both arms)."""
+        ae = a + self.delta_I
+        return 8 * ae ** 3 / (self.E * self.B * self.h ** 3)
+
+    def critical_load(self, a):
+        """Load [N] at which G_I = G_IC for crack length *a* [m]."""
+        ae = a + self.delta_I
+        return self.B / ae * math.sqrt(self.G * self.E * self.h ** 3 / 12)
+
+    @property
+    def initial_stiffness(self):
+        return 1 / self.compliance(self.a0)
+
+    @property
+    def peak(self):
+        """(P_c [N], delta_c [m]) at initiation."""
+        p = self.critical_load(self.a0)
+        return p, p * self.compliance(self.a0)
+
+    def propagation_load(self, delta):
+        """P [N] on the propagation branch at opening *delta* [m] (the same for SBT and CBT)."""
+        return self.B * (self.E * self.h ** 3 * self.G ** 3 / 27) ** 0.25 / np.sqrt(delta)
+
+    def curve(self, delta_max, n=400):
+        """Load-opening curve (delta [m], P [N]): linear up to the peak, then the propagation branch."""
+        p_c, d_c = self.peak
+        delta = np.linspace(0, delta_max, n)
+        load = np.where(delta <= d_c, delta / self.compliance(self.a0), 0.0)
+        tail = delta > d_c
+        load[tail] = self.propagation_load(delta[tail])
+        return delta, load
+
+    def crack_length(self, delta):
+        """Crack length [m] on the propagation branch at opening *delta* [m] (a0 before the peak)."""
+        delta = np.asarray(delta, float)
+        # P = delta / C(a) and P = P_c(a): a_e^2 = delta E h^3 / (8 a_e^3) ... solved in closed form:
+        ae = (np.maximum(delta, 1e-30) * self.E * self.h ** 3 / 8 * math.sqrt(12 / (self.G * self.E * self.h ** 3))
+              ) ** 0.5
+        a = ae - self.delta_I
+        return np.maximum(a, self.a0)

@@ -1,0 +1,72 @@
+"""Running a delamination test: recording, progress, CSV, plots and the summary line.
+
+Shared by the DCB, ELS and FRMM scripts. A test object provides ``load()`` [N],
+``displacement()`` [m], ``crack_lengths()`` (primary front, softening front) [m] and
+``target`` [m] (the load-point displacement at which the run ends).
+"""
+import math
+import time
+
+import numpy as np
+from yade import O
+from yade.wrapper import PyRunner
+
+from delam import breaks
+
+COLUMNS = [("displacement", "mm"), ("load", "N"), ("crack_primary", "mm"), ("crack_softening", "mm"),
+           ("broken_primary", "-"), ("broken_softening", "-"), ("kinetic", "J"), ("elastic", "J"),
+           ("fracture", "J"), ("time", "s"), ("iter", "-")]
+
+
+class Recorder:
+    """Samples the test every *interval* steps (a PyRunner) and prints progress every *report* s."""
+
+    def __init__(self, test, interval=500, report=20.0, quiet=False):
+        self.test, self.interval, self.report, self.quiet = test, interval, report, quiet
+        self.rows = []
+        self.t0 = time.time()
+        self.last_report = self.t0
+        O.engines = O.engines + [PyRunner(command="delam_recorder.sample()", iterPeriod=interval, label="delamRecorder")]
+        import builtins
+        builtins.delam_recorder = self  # PyRunner commands run in YADE's __main__/builtins namespace
+
+    def sample(self):
+        t = self.test
+        a1, a2 = t.crack_lengths()
+        n1, n2 = t.broken_counts()
+        energy = O.energy if O.trackEnergy else {}
+        kinetic = t.kinetic_energy() if O.trackEnergy else math.nan
+        self.rows.append((t.displacement() * 1e3, t.load(), a1 * 1e3, a2 * 1e3, n1, n2, kinetic,
+                          energy.get("bondElastic", math.nan) if O.trackEnergy else math.nan,
+                          energy.get("bondFracture", 0.0) if O.trackEnergy else math.nan, O.time, O.iter))
+        now = time.time()
+        if not self.quiet and now - self.last_report >= self.report:
+            frac = max(t.displacement() / t.target, 1e-9)
+            eta = (now - self.t0) * (1 - frac) / frac
+            print(f"  {100 * frac:5.1f}%  displacement {t.displacement() * 1e3:6.2f} mm  load {t.load():7.2f} N  "
+                  f"crack {a1 * 1e3:6.1f} mm  ETA {eta:5.0f} s", flush=True)
+            self.last_report = now
+        if t.displacement() >= t.target:
+            O.pause()
+
+    @property
+    def table(self):
+        return np.array(self.rows, float).reshape(-1, len(COLUMNS))
+
+    def write_csv(self, path):
+        header = ",".join(f"{name}[{unit}]" for name, unit in COLUMNS)
+        np.savetxt(path, self.table, delimiter=",", header=header, comments="", fmt="%.9g")
+        return path
+
+
+def run(test, recorder):
+    """Run until the test's target displacement; returns the wall time [s]."""
+    t0 = time.time()
+    O.run()
+    O.wait()
+    return time.time() - t0
+
+
+def write_breaks(law, path):
+    """The break record as CSV (only if breaks were recorded)."""
+    return breaks.write_break_record(law, path) if law.recordBreaks else None
