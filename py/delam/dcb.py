@@ -55,7 +55,7 @@ class DCBParams:
 #: loaded faster with some damping, a real DCB that runs in minutes (doc/tutorial.md).
 PRESETS = {
     "paper": {},
-    "fast": dict(model_width=2 * 0.54e-3, rate=1.5, damping=0.2),
+    "fast": dict(model_width=2 * 0.54e-3, rate=2.5, damping=0.3),
 }
 
 
@@ -139,6 +139,37 @@ class DCB:
             "delam_vtk.exportSpheres(what=dict(arm='2 if b.groupMask & 4 else 1', dispZ='b.state.displ()[2]'));"
             "delam_vtk.exportInteractions(what=dict(role='i.phys.role.id if i.phys.bonded else 0', "
             "bonded='int(i.phys.bonded)', force='i.phys.normalForce.norm()'))"))]
+
+    def static_first_break_load(self):
+        """Load [N] at which the first primary bond fails under quasi-static opening, all bonds
+        intact until then, by linear statics of the lattice (``delam.statics``)."""
+        from scipy.sparse.linalg import spsolve
+        from delam import statics
+        k = statics.stiffness_matrix()
+        held, u = np.zeros(k.shape[0], bool), np.zeros(k.shape[0])
+        for ids, sign in ((self.upper, 1), (self.lower, -1)):
+            for i in ids:
+                held[6 * i + 2], u[6 * i + 2] = True, sign * 0.5e-3
+        far = int(np.argmax([b.state.pos[0] for b in O.bodies]))
+        held[6 * far], held[6 * far + 1], held[6 * self.upper[0] + 1] = True, True, True  # rigid modes
+        free = ~held
+        u[free] = spsolve(k[free][:, free].tocsc(), -k[free][:, held] @ u[held])
+        load = sum((k @ u)[6 * i + 2] for i in self.upper) * self.scale
+        role = self.lam.roles["primary"]
+        worst = 0.0
+        for it in O.interactions:
+            if it.phys.role.name == "primary":
+                # relative displacement at the contact point, as the law sees it
+                cp = np.array(it.geom.contactPoint)
+                arm1 = cp - np.array(O.bodies[it.id1].state.pos)
+                arm2 = cp - np.array(O.bodies[it.id2].state.pos)
+                du = (u[6 * it.id2:6 * it.id2 + 3] + np.cross(u[6 * it.id2 + 3:6 * it.id2 + 6], arm2)
+                      - u[6 * it.id1:6 * it.id1 + 3] - np.cross(u[6 * it.id1 + 3:6 * it.id1 + 6], arm1))
+                n = np.array(it.geom.normal)
+                sigma, tau = role.kn * du.dot(n), role.ks * np.linalg.norm(du - du.dot(n) * n)
+                g = (max(sigma, 0) / role.sigmaC) ** 2 + (tau / role.tauC) ** 2
+                worst = max(worst, g)
+        return load / math.sqrt(worst)
 
     # --- post-processing ---------------------------------------------------------------------
     def summary(self, table, wall):

@@ -1,0 +1,51 @@
+"""DCB on reduced specimens, against LEFM and against the lattice's own statics."""
+import math
+
+import numpy as np
+import pytest
+from yade import O
+
+from delam import dcb
+
+SHORT = dict(length=0.06, a0=0.02, model="one-bond")
+
+
+def test_lattice_initiation_converges_to_lefm():
+    """A brittle-bond lattice resolves the crack tip only as well as its spacing: the first bond
+    breaks above the LEFM load, less so as the layers get thinner (tends to CBT)."""
+    ratios = []
+    for layers in (2, 4, 6):
+        d = 1.62e-3 / layers
+        t = dcb.DCB(dcb.params("paper", layers=layers, model_width=2 * d, **SHORT))
+        ratios.append(t.static_first_break_load() / t.theory["CBT"].peak[0])
+    assert ratios[0] > ratios[1] > ratios[2] > 1.0
+    assert ratios[2] < 1.08
+
+
+@pytest.mark.parametrize("model", ["one-bond", "seven-bond"])
+def test_reduced_dcb_run(model):
+    """Dynamic run of a short DCB slice: initial stiffness against CBT, first break where the
+    static lattice puts it (so loading is quasi-static and the strength formula is right),
+    and the fracture energy released per broken primary bond's area is G_IC."""
+    d = 0.81e-3
+    p = dcb.params("paper", layers=2, model_width=2 * d, rate=1.0, damping=0.2, target=2.6e-3,
+                   interval=100, **{**SHORT, "model": model})
+    test = dcb.DCB(p)
+    static_first = test.static_first_break_load() if model == "one-bond" else None
+    from delam import runner
+    rec = runner.Recorder(test, interval=p.interval, quiet=True)
+    runner.run(test, rec)
+    table = rec.table
+    s = test.summary(table, 0.0)
+    assert s["stiffness_error"] == pytest.approx(0, abs=0.10)
+    law = test.lam.law
+    roles = np.array(law.breakRole)
+    assert np.count_nonzero(roles == 4) > 3
+    if model == "one-bond":
+        first = int(np.argmax(table[:, 4] > 0))
+        p_first = table[max(first - 1, 0):first + 1, 1].max()
+        assert p_first == pytest.approx(static_first, rel=0.05)
+        # every broken interface bond released G_IC over its share of the interface
+        a_p = test.lam.roles["primary"].radiusMultiplier ** 2 * math.pi * (d / 2) ** 2
+        released = np.array(law.breakEnergy)[roles == 4]
+        assert np.allclose(released / a_p, 643.0, rtol=0.02)
