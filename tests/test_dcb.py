@@ -49,3 +49,14 @@ def test_reduced_dcb_run(model):
         a_p = test.lam.roles["primary"].radiusMultiplier ** 2 * math.pi * (d / 2) ** 2
         released = np.array(law.breakEnergy)[roles == 4]
         assert np.allclose(released / a_p, 643.0, rtol=0.02)
+
+
+@pytest.mark.parametrize("layers", [2, 4])
+def test_tip_correction_brings_initiation_to_lefm(layers):
+    """With the interface energies scaled by the lattice's tip energy share, the first bond of the
+    static lattice fails at the CBT load: the overshoot of test 1 is the energy the brittle tip
+    bond does not hold."""
+    d = 1.62e-3 / layers
+    t = dcb.DCB(dcb.params("paper", layers=layers, model_width=2 * d, tip_correction=True, **SHORT))
+    assert 0.4 < t.eta < 0.9
+    assert t.static_first_break_load() / t.theory["CBT"].peak[0] == pytest.approx(1.0, abs=0.05)

@@ -47,15 +47,17 @@ class DCBParams:
     dt_safety: float = 0.6         # fraction of sqrt(m/k) (packing.stable_dt)
     interval: int = 500            # steps between samples
     track_energy: bool = False
+    tip_correction: bool = False   # scale the interface energies by the lattice's tip energy share
     vtk: str = ""                  # VTK file prefix ("" = no VTK output)
     vtk_interval: int = 20000
 
 
 #: Named presets: ``paper`` is the paper's setup; ``fast`` a thin slice (two rows of particles)
-#: loaded faster with some damping, a real DCB that runs in minutes (doc/tutorial.md).
+#: loaded faster with some damping, with the tip-energy correction, a real DCB that runs in
+#: minutes (doc/tutorial.md).
 PRESETS = {
     "paper": {},
-    "fast": dict(model_width=2 * 0.54e-3, rate=2.5, damping=0.3),
+    "fast": dict(model_width=2 * 0.54e-3, rate=2.5, damping=0.3, tip_correction=True),
 }
 
 
@@ -90,6 +92,14 @@ class DCB:
                 O.bodies[i].state.blockedDOFs = "z"
                 O.bodies[i].state.vel = (0, 0, sign * p.rate / 2)
         self.lam.law.recordBreaks = True
+        self.eta = 1.0
+        if p.tip_correction:
+            # A brittle bond keeps only the share eta of the energy the tip releases when it breaks
+            # (tip_energy_share): giving the interface bonds eta G_c makes the crack advance at G = G_c.
+            self.eta = self.tip_energy_share()
+            for name, role in self.lam.roles.items():
+                if name.startswith(("primary", "softening")):
+                    role.GIc, role.GIIc = role.GIc * self.eta, role.GIIc * self.eta
         O.trackEnergy = p.track_energy
         O.dt = packing.stable_dt(self.lam, p.dt_safety)
         self.gap0 = self._gap()
@@ -140,12 +150,11 @@ class DCB:
             "delam_vtk.exportInteractions(what=dict(role='i.phys.role.id if i.phys.bonded else 0', "
             "bonded='int(i.phys.bonded)', force='i.phys.normalForce.norm()'))"))]
 
-    def static_first_break_load(self):
-        """Load [N] at which the first primary bond fails under quasi-static opening, all bonds
-        intact until then, by linear statics of the lattice (``delam.statics``)."""
+    def _static_opening(self, skip=()):
+        """Linear statics for an opening of 1 mm: (displacements N x 6, load [N], energy [J])."""
         from scipy.sparse.linalg import spsolve
         from delam import statics
-        k = statics.stiffness_matrix()
+        k = statics.stiffness_matrix(skip)
         held, u = np.zeros(k.shape[0], bool), np.zeros(k.shape[0])
         for ids, sign in ((self.upper, 1), (self.lower, -1)):
             for i in ids:
@@ -154,26 +163,62 @@ class DCB:
         held[6 * far], held[6 * far + 1], held[6 * self.upper[0] + 1] = True, True, True  # rigid modes
         free = ~held
         u[free] = spsolve(k[free][:, free].tocsc(), -k[free][:, held] @ u[held])
-        load = sum((k @ u)[6 * i + 2] for i in self.upper) * self.scale
-        role = self.lam.roles["primary"]
-        worst = 0.0
+        f = k @ u
+        return u.reshape(-1, 6), sum(f[6 * i + 2] for i in self.upper) * self.scale, 0.5 * u @ f
+
+    def _interface_bonds(self, u):
+        """(interaction, failure index G_I/G_IC + G_II/G_IIC, stored energy [J]) of every intact
+        interface bond under the displacement field *u* (relative displacement at the contact point)."""
+        out = []
         for it in O.interactions:
-            if it.phys.role.name == "primary":
-                # relative displacement at the contact point, as the law sees it
-                cp = np.array(it.geom.contactPoint)
-                arm1 = cp - np.array(O.bodies[it.id1].state.pos)
-                arm2 = cp - np.array(O.bodies[it.id2].state.pos)
-                du = (u[6 * it.id2:6 * it.id2 + 3] + np.cross(u[6 * it.id2 + 3:6 * it.id2 + 6], arm2)
-                      - u[6 * it.id1:6 * it.id1 + 3] - np.cross(u[6 * it.id1 + 3:6 * it.id1 + 6], arm1))
-                n = np.array(it.geom.normal)
-                sigma, tau = role.kn * du.dot(n), role.ks * np.linalg.norm(du - du.dot(n) * n)
-                g = (max(sigma, 0) / role.sigmaC) ** 2 + (tau / role.tauC) ** 2
-                worst = max(worst, g)
+            role = it.phys.role
+            if not role.name.startswith(("primary", "softening")):
+                continue
+            cp = np.array(it.geom.contactPoint)
+            du = (u[it.id2, :3] + np.cross(u[it.id2, 3:], cp - np.array(O.bodies[it.id2].state.pos))
+                  - u[it.id1, :3] - np.cross(u[it.id1, 3:], cp - np.array(O.bodies[it.id1].state.pos)))
+            n = np.array(it.geom.normal)
+            dn = du.dot(n)
+            ds = np.linalg.norm(du - dn * n)
+            area = math.pi * (role.radiusMultiplier * min(it.geom.refR1, it.geom.refR2)) ** 2
+            g = role.kn * max(dn, 0) ** 2 / (2 * role.GIc) + role.ks * ds ** 2 / (2 * role.GIIc)
+            out.append((it, g, 0.5 * area * (role.kn * dn * dn + role.ks * ds * ds)))
+        return out
+
+    def static_first_break_load(self):
+        """Load [N] at which the first interface bond fails under quasi-static opening, all bonds
+        intact until then, by linear statics of the lattice (``delam.statics``)."""
+        u, load, _ = self._static_opening()
+        worst = max(g for _, g, _ in self._interface_bonds(u))
         return load / math.sqrt(worst)
 
+    def tip_energy_share(self):
+        """Share eta of the energy released by breaking the crack-tip cell that its own bonds held.
+
+        At a fixed opening, the cell of the most loaded lattice particle at the tip (its primary
+        bond and its softening bonds) is removed: the lattice's energy drops by dU, of which the
+        removed bonds held E_b; eta = E_b / dU (1 for a continuum; less where the bond spacing
+        does not resolve the crack tip's stress decay)."""
+        u, _, energy = self._static_opening()
+        bonds = self._interface_bonds(u)
+        tip = max(bonds, key=lambda b: b[1])[0]
+        owner = tip.id1 if O.bodies[tip.id1].state.pos[2] < O.bodies[tip.id2].state.pos[2] else tip.id2
+        cell = [(it, e) for it, _, e in bonds if owner in (it.id1, it.id2)]
+        _, _, energy_after = self._static_opening(skip=[(it.id1, it.id2) for it, _ in cell])
+        return sum(e for _, e in cell) / (energy - energy_after)
+
     # --- post-processing ---------------------------------------------------------------------
+    @staticmethod
+    def smoothed(load, window=9):
+        """Running median of the load over *window* samples: removes the one-sample spikes of the
+        stress waves each brittle break sends to the load points, keeps the quasi-static curve."""
+        half = window // 2
+        padded = np.pad(load, half, mode="edge")
+        return np.array([np.median(padded[k:k + window]) for k in range(len(load))])
+
     def summary(self, table, wall):
-        disp, load = table[:, 0], table[:, 1]
+        """Peak (of the smoothed load), initial stiffness and propagation-branch RMS against CBT."""
+        disp, load = table[:, 0], self.smoothed(table[:, 1])
         k = int(np.argmax(load))
         p_peak, d_peak = load[k], disp[k]
         cbt = self.theory["CBT"]
@@ -193,7 +238,9 @@ class DCB:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
-        ax1.plot(table[:, 0], table[:, 1], "C3-", lw=1.2, label=f"DEM ({self.p.model}, {self.p.layers} layers)")
+        ax1.plot(table[:, 0], table[:, 1], "C3-", lw=0.5, alpha=0.4)
+        ax1.plot(table[:, 0], self.smoothed(table[:, 1]), "C3-", lw=1.4,
+                 label=f"DEM ({self.p.model}, {self.p.layers} layers), running median")
         dmax = max(self.target, table[-1, 0] * 1e-3)
         for name, style in (("SBT", "k:"), ("CBT", "k--")):
             dd, pp = self.theory[name].curve(dmax)

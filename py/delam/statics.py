@@ -19,13 +19,15 @@ def _skew(v):
     return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
-def stiffness_matrix():
-    """Sparse 6N x 6N stiffness matrix of the intact bonds [N/m, N, N m]."""
+def stiffness_matrix(skip=()):
+    """Sparse 6N x 6N stiffness matrix of the intact bonds [N/m, N, N m], leaving out the
+    bonds between the particle pairs in *skip*."""
     rows, cols, vals = [], [], []
     eye = np.eye(3)
+    skip = {tuple(sorted(pair)) for pair in skip}
     for i in O.interactions:
         phys = i.phys
-        if not getattr(phys, "bonded", False):
+        if not getattr(phys, "bonded", False) or (skip and tuple(sorted((i.id1, i.id2))) in skip):
             continue
         role = phys.role
         p1, p2 = np.array(O.bodies[i.id1].state.pos), np.array(O.bodies[i.id2].state.pos)
