@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from yade import O
 
-from delam import dcb
+from delam import dcb, runner
 
 SHORT = dict(length=0.06, a0=0.02, model="one-bond")
 
@@ -32,9 +32,8 @@ def test_reduced_dcb_run(model):
                    interval=100, **{**SHORT, "model": model})
     test = dcb.DCB(p)
     static_first = test.static_first_break_load() if model == "one-bond" else None
-    from delam import runner
     rec = runner.Recorder(test, interval=p.interval, quiet=True)
-    runner.run(test, rec)
+    runner.run()
     table = rec.table
     s = test.summary(table, 0.0)
     assert s["stiffness_error"] == pytest.approx(0, abs=0.10)

@@ -19,6 +19,7 @@ AREA = math.pi * R * R
 
 
 def role(**kw):
+    """ParallelBondRole with the test stiffnesses and energies, updated by *kw*."""
     args = dict(kn=KN, ks=KS, GIc=GIC, GIIc=GIIC)
     args.update(kw)
     return ParallelBondRole(**args)
@@ -31,10 +32,12 @@ def engines(bond_role, moments=False, damping=0.0):
 
 
 def material():
+    """Append a ParallelBondMat for the test particles; returns its id."""
     return O.materials.append(ParallelBondMat(young=1e9, poisson=0.3, frictionAngle=0.5, density=1000))
 
 
 def add(pos, mat, fixed=True):
+    """Append a test particle at *pos* [m], held in all DOFs if *fixed*; returns its id."""
     b = utils.sphere(tuple(pos), R, material=mat)
     if fixed:
         b.state.blockedDOFs = "xyzXYZ"

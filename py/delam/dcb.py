@@ -117,14 +117,17 @@ class DCB:
         return z(self.upper) - z(self.lower)
 
     def displacement(self):
+        """Opening of the two load points since the start [m]."""
         return self._gap() - self.gap0
 
     def load(self):
+        """Force pulling the arms apart [N], for the specimen's width."""
         up = -sum(O.forces.f(i)[2] for i in self.upper)
         low = sum(O.forces.f(i)[2] for i in self.lower)
         return 0.5 * (up + low) * self.scale
 
     def broken_counts(self):
+        """Numbers of broken primary and softening bonds."""
         roles = np.asarray(self.lam.law.breakRole, int)
         return (int(np.count_nonzero(roles == packing.ROLE_IDS["primary"])),
                 int(np.count_nonzero(roles == packing.ROLE_IDS["softening"])))
@@ -136,6 +139,7 @@ class DCB:
                 self.p.a0 + (n2 / self.n_soft * self.bonded_length if self.n_soft else 0.0))
 
     def kinetic_energy(self):
+        """Kinetic energy of all particles [J]."""
         return utils.kineticEnergy()
 
     def _add_vtk(self):
@@ -234,6 +238,7 @@ class DCB:
                     wall=wall, steps=O.iter, particles=self.lam.n_particles, bonds=self.lam.n_bonds)
 
     def plot(self, table, path):
+        """Write the load-opening and crack-length plots with the LEFM curves to *path* (PNG)."""
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
@@ -273,7 +278,7 @@ def run_dcb(p, prefix="dcb", quiet=False):
     if not quiet:
         print(f"DCB: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
               f"{p.target / p.rate / O.dt:.3g} steps to {p.target * 1e3:g} mm", flush=True)
-    runner.run(test, rec)
+    runner.run()
     wall = time.time() - t0
     table = rec.table
     rec.write_csv(prefix + ".csv")
@@ -283,6 +288,7 @@ def run_dcb(p, prefix="dcb", quiet=False):
 
 
 def summary_line(s):
+    """One line: peak, its deviation from CBT, stiffness, propagation RMS, wall time, steps, sizes."""
     return (f"DCB summary: peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "

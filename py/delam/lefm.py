@@ -34,6 +34,7 @@ class DCB:
 
     @property
     def initial_stiffness(self):
+        """Load-line stiffness at the pre-crack [N/m]."""
         return 1 / self.compliance(self.a0)
 
     @property
@@ -63,3 +64,61 @@ class DCB:
               ) ** 0.5
         a = ae - self.delta_I
         return np.maximum(a, self.a0)
+
+
+class ELS:
+    """End-loaded split (ISO 15114): free length *L* from the clamp to the load line, crack *a0*."""
+
+    def __init__(self, E11, E22, G13, h, B, L, a0, GIIc, corrected=True):
+        self.E, self.h, self.B, self.L, self.a0, self.G = E11, h, B, L, a0, GIIc
+        d1, d2 = root_rotation(E11, E22, G13, h)
+        self.delta_I, self.delta_II = (d1, d2) if corrected else (0.0, 0.0)
+
+    def compliance(self, a):
+        """Load-point compliance [m/N]."""
+        return (3 * (a + self.delta_II) ** 3 + (self.L + 2 * self.delta_I) ** 3) / (2 * self.E * self.B * self.h ** 3)
+
+    def critical_load(self, a):
+        """Load [N] at which G_II = G_IIC, G_II = 9 P^2 (a + Delta_II)^2 / (4 B^2 E h^3)."""
+        return 2 * self.B / (3 * (a + self.delta_II)) * math.sqrt(self.G * self.E * self.h ** 3)
+
+    @property
+    def initial_stiffness(self):
+        """Load-point stiffness at the pre-crack [N/m]."""
+        return 1 / self.compliance(self.a0)
+
+    @property
+    def peak(self):
+        """(P_c [N], delta_c [m]) at initiation."""
+        p = self.critical_load(self.a0)
+        return p, p * self.compliance(self.a0)
+
+
+class FRMM:
+    """Fixed-ratio mixed mode (upper arm loaded), Williams' global partition; linear criterion."""
+
+    def __init__(self, E11, E22, G13, h, B, L, a0, GIc, GIIc, corrected=True):
+        self.E, self.h, self.B, self.L, self.a0, self.GIc, self.GIIc = E11, h, B, L, a0, GIc, GIIc
+        d1, d2 = root_rotation(E11, E22, G13, h)
+        self.delta_I, self.delta_II = (d1, d2) if corrected else (0.0, 0.0)
+
+    def compliance(self, a):
+        """Load-point compliance [m/N]."""
+        return (4 * (a + self.delta_I) ** 3 + 3 * (a + self.delta_II) ** 3
+                + (self.L + 2 * self.delta_I) ** 3) / (2 * self.E * self.B * self.h ** 3)
+
+    def release_rates(self, P, a):
+        """(G_I, G_II) [J/m^2] at load *P* [N] and crack length *a* [m]."""
+        ebh = self.B ** 2 * self.E * self.h ** 3
+        return (3 * P ** 2 * (a + self.delta_I) ** 2 / ebh, 9 * P ** 2 * (a + self.delta_II) ** 2 / (4 * ebh))
+
+    def critical_load(self, a):
+        """Load [N] at which G_I/G_IC + G_II/G_IIC = 1."""
+        gI, gII = self.release_rates(1.0, a)
+        return 1 / math.sqrt(gI / self.GIc + gII / self.GIIc)
+
+    @property
+    def peak(self):
+        """(P_c [N], delta_c [m]) at initiation."""
+        p = self.critical_load(self.a0)
+        return p, p * self.compliance(self.a0)

@@ -74,10 +74,12 @@ class Laminate:
 
     @property
     def n_particles(self):
+        """Number of particles."""
         return len(self.ids)
 
     @property
     def n_bonds(self):
+        """Number of bonds of all roles."""
         return sum(self.bond_counts.values())
 
 
@@ -218,6 +220,7 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
     O.engines, lam.ip2, lam.law = bond_engines(moments=True, damping=damping)
 
     def role(name, k_n, k_s, multiplier=1.0, moments=False, GIc=math.inf, GIIc=math.inf, label=None):
+        """ParallelBondRole from per-bond stiffnesses k_n, k_s [N/m]; unbreakable without energies."""
         area = math.pi * (multiplier * r) ** 2
         breakable = math.isfinite(GIc) or math.isfinite(GIIc)
         return ParallelBondRole(name=label or name, id=ROLE_IDS[name], kn=k_n / area, ks=k_s / area,

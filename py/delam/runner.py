@@ -31,6 +31,7 @@ class Recorder:
         builtins.delam_recorder = self  # PyRunner commands run in YADE's __main__/builtins namespace
 
     def sample(self):
+        """Record one row, print progress now and then, pause the run at the target."""
         t = self.test
         a1, a2 = t.crack_lengths()
         n1, n2 = t.broken_counts()
@@ -51,16 +52,18 @@ class Recorder:
 
     @property
     def table(self):
+        """The recorded rows as an array (columns: COLUMNS)."""
         return np.array(self.rows, float).reshape(-1, len(COLUMNS))
 
     def write_csv(self, path):
+        """Write the recorded rows to *path* with a header naming units."""
         header = ",".join(f"{name}[{unit}]" for name, unit in COLUMNS)
         np.savetxt(path, self.table, delimiter=",", header=header, comments="", fmt="%.9g")
         return path
 
 
-def run(test, recorder):
-    """Run until the test's target displacement; returns the wall time [s]."""
+def run():
+    """Run until a Recorder pauses at the test's target displacement; returns the wall time [s]."""
     t0 = time.time()
     O.run()
     O.wait()

@@ -1,0 +1,45 @@
+"""The LEFM references against the published table (../shared/reference/lefm-references.md)."""
+import math
+
+import pytest
+
+from delam import lefm
+
+DCB = dict(E11=130e9, E22=6.5e9, G13=2.7e9, h=1.62e-3, B=10e-3, a0=50e-3, GIc=643.0)
+ELS = dict(E11=130e9, E22=8e9, G13=6e9, h=1.525e-3, B=24e-3, L=105e-3, a0=60e-3, GIIc=856.0)
+
+
+def test_root_rotation():
+    d1, d2 = lefm.root_rotation(130e9, 6.5e9, 2.7e9, 1.62e-3)
+    assert d1 == pytest.approx(3.84e-3, rel=0.005) and d2 == pytest.approx(0.42 * d1)
+
+
+@pytest.mark.parametrize("theory,stiffness,pc,dc", [("SBT", 5.53, 34.4, 6.23), ("CBT", 4.43, 32.0, 7.22)])
+def test_dcb_table(theory, stiffness, pc, dc):
+    t = lefm.DCB(**DCB, corrected=theory == "CBT")
+    assert t.initial_stiffness / 1e3 == pytest.approx(stiffness, rel=0.005)
+    p, d = t.peak
+    assert p == pytest.approx(pc, rel=0.005) and d * 1e3 == pytest.approx(dc, rel=0.005)
+    assert t.propagation_load(4e-3) == pytest.approx(85.9 / math.sqrt(4.0), rel=0.005)
+    a = t.crack_length(9e-3)  # on the branch: the load there is P_c of that crack length
+    assert t.critical_load(a) == pytest.approx(t.propagation_load(9e-3), rel=1e-9)
+
+
+@pytest.mark.parametrize("theory,stiffness,pc,dc", [("SBT", 12.26, 167.5, 13.67), ("CBT", 10.93, 164.5, 15.05)])
+def test_els_table(theory, stiffness, pc, dc):
+    t = lefm.ELS(**ELS, corrected=theory == "CBT")
+    assert t.initial_stiffness / 1e3 == pytest.approx(stiffness, rel=0.005)
+    p, d = t.peak
+    assert p == pytest.approx(pc, rel=0.005) and d * 1e3 == pytest.approx(dc, rel=0.005)
+
+
+@pytest.mark.parametrize("theory,pc,dc", [("SBT", 158.0, 12.82), ("CBT", 151.4, 14.14)])
+def test_frmm_table(theory, pc, dc):
+    g = 1.0  # N/mm: the table's P_c = c sqrt(G_c); with G_IC = G_IIC = G_c the criterion gives G = G_c
+    args = {k: v for k, v in ELS.items() if k != "GIIc"}
+    t = lefm.FRMM(**{**args, "a0": 45e-3}, GIc=g * 1e3, GIIc=g * 1e3, corrected=theory == "CBT")
+    p, d = t.peak
+    assert p == pytest.approx(pc, rel=0.005) and d * 1e3 == pytest.approx(dc, rel=0.005)
+    gI, gII = t.release_rates(p, 45e-3)
+    if theory == "SBT":
+        assert gI / gII == pytest.approx(4 / 3, rel=1e-12)
