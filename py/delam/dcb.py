@@ -71,26 +71,26 @@ def params(preset="paper", **overrides):
 class DCB:
     """A DCB scene: build it, run it, post-process it."""
 
+    name = "DCB"
+    displacement_name = "opening displacement"
+
     def __init__(self, p):
         self.p = p
-        h = p.thickness / 2
-        self.d = h / p.layers
+        self.h = p.thickness / 2
+        self.d = self.h / p.layers
         model_width = p.model_width or p.width
         nx, ny = packing.grid_size(p.length, model_width, self.d)
-        x_load = self.d / 2 if ny > 1 else self.d / 4
+        self.x_load = self.d / 2 if ny > 1 else self.d / 4
         O.reset()
         self.lam = packing.generate(
-            p.length, model_width, h, layers=p.layers, a0=x_load + p.a0,
+            p.length, model_width, self.h, layers=p.layers, a0=self.x_load + p.a0,
             ply=Ply(p.E1, p.E2, p.G12, p.density),
             interface=Interface(model=p.model, kn=p.kn, GIc=p.GIc, GIIc=p.GIIc, A=p.A, B=p.B, split=p.split),
-            groups={"load_upper": (0, self.d, "upper"), "load_lower": (0, self.d, "lower")}, damping=p.damping)
+            groups=self._groups(), damping=p.damping)
         self.scale = p.width / model_width
         self.upper = [int(i) for i in self.lam.groups["load_upper"]]
         self.lower = [int(i) for i in self.lam.groups["load_lower"]]
-        for ids, sign in ((self.upper, 1), (self.lower, -1)):
-            for i in ids:
-                O.bodies[i].state.blockedDOFs = "z"
-                O.bodies[i].state.vel = (0, 0, sign * p.rate / 2)
+        self._boundary_conditions()
         self.lam.law.recordBreaks = True
         self.eta = 1.0
         if p.tip_correction:
@@ -105,12 +105,33 @@ class DCB:
         self.gap0 = self._gap()
         self.target = p.target
         n_soft = sum(v for k, v in self.lam.bond_counts.items() if k.startswith("softening"))
-        self.bonded_length = p.length - x_load - p.a0
+        self.bonded_length = p.length - self.x_load - p.a0
         self.n_primary, self.n_soft = self.lam.bond_counts["primary"], n_soft
-        self.theory = {c: lefm.DCB(p.E1, p.E2, p.G12, h, p.width, p.a0, p.GIc, corrected=(c == "CBT"))
-                       for c in ("SBT", "CBT")}
+        self.theory = {c: self._theory(corrected=(c == "CBT")) for c in ("SBT", "CBT")}
         if p.vtk:
             self._add_vtk()
+
+    # --- what differs between the tests ------------------------------------------------------
+    def _groups(self):
+        return {"load_upper": (0, self.d, "upper"), "load_lower": (0, self.d, "lower")}
+
+    def _boundary_conditions(self):
+        for ids, sign in ((self.upper, 1), (self.lower, -1)):
+            for i in ids:
+                O.bodies[i].state.blockedDOFs = "z"
+                O.bodies[i].state.vel = (0, 0, sign * self.p.rate / 2)
+
+    def _static_bcs(self, held, u):
+        """Held DOFs and prescribed displacements of the static problem for a 1 mm load-point move."""
+        for ids, sign in ((self.upper, 1), (self.lower, -1)):
+            for i in ids:
+                held[6 * i + 2], u[6 * i + 2] = True, sign * 0.5e-3
+        far = int(np.argmax([b.state.pos[0] for b in O.bodies]))
+        held[6 * far], held[6 * far + 1], held[6 * self.upper[0] + 1] = True, True, True  # rigid modes
+
+    def _theory(self, corrected):
+        p = self.p
+        return lefm.DCB(p.E1, p.E2, p.G12, self.h, p.width, p.a0, p.GIc, corrected=corrected)
 
     def _gap(self):
         z = lambda ids: np.mean([O.bodies[i].state.pos[2] for i in ids])
@@ -160,15 +181,15 @@ class DCB:
         from delam import statics
         k = statics.stiffness_matrix(skip)
         held, u = np.zeros(k.shape[0], bool), np.zeros(k.shape[0])
-        for ids, sign in ((self.upper, 1), (self.lower, -1)):
-            for i in ids:
-                held[6 * i + 2], u[6 * i + 2] = True, sign * 0.5e-3
-        far = int(np.argmax([b.state.pos[0] for b in O.bodies]))
-        held[6 * far], held[6 * far + 1], held[6 * self.upper[0] + 1] = True, True, True  # rigid modes
+        self._static_bcs(held, u)
         free = ~held
         u[free] = spsolve(k[free][:, free].tocsc(), -k[free][:, held] @ u[held])
         f = k @ u
-        return u.reshape(-1, 6), sum(f[6 * i + 2] for i in self.upper) * self.scale, 0.5 * u @ f
+        return u.reshape(-1, 6), self._static_load(f), 0.5 * u @ f
+
+    def _static_load(self, f):
+        """Load [N] of the static problem from the nodal forces *f*."""
+        return sum(f[6 * i + 2] for i in self.upper) * self.scale
 
     def _interface_bonds(self, u):
         """(interaction, failure index G_I/G_IC + G_II/G_IIC, stored energy [J]) of every intact
@@ -230,12 +251,13 @@ class DCB:
         early = (disp > 0.05 * d_peak) & (disp < 0.5 * d_peak)
         stiff = np.polyfit(disp[early], load[early], 1)[0] if np.count_nonzero(early) > 2 else math.nan
         prop = disp >= 1.3 * d_peak
-        ref = cbt.propagation_load(disp[prop] * 1e-3)
-        rms = math.sqrt(np.mean((load[prop] / ref - 1) ** 2)) if np.any(prop) else math.nan
+        ref = lefm.propagation_load_at(cbt, disp[prop] * 1e-3, self.p.length)
+        ok = np.isfinite(ref)
+        rms = math.sqrt(np.mean((load[prop][ok] / ref[ok] - 1) ** 2)) if np.any(ok) else math.nan
         return dict(peak_load=p_peak, peak_displacement=d_peak, peak_load_error=p_peak / p_c - 1,
                     peak_displacement_error=d_peak / (d_c * 1e3) - 1, stiffness=stiff,
                     stiffness_error=stiff / (cbt.initial_stiffness / 1e3) - 1, propagation_rms=rms,
-                    wall=wall, steps=O.iter, particles=self.lam.n_particles, bonds=self.lam.n_bonds)
+                    wall=wall, steps=O.iter, particles=self.lam.n_particles, bonds=self.lam.n_bonds, name=self.name)
 
     def plot(self, table, path):
         """Write the load-opening and crack-length plots with the LEFM curves to *path* (PNG)."""
@@ -248,20 +270,22 @@ class DCB:
                  label=f"DEM ({self.p.model}, {self.p.layers} layers), running median")
         dmax = max(self.target, table[-1, 0] * 1e-3)
         for name, style in (("SBT", "k:"), ("CBT", "k--")):
-            dd, pp = self.theory[name].curve(dmax)
-            ax1.plot(dd * 1e3, pp, style, label=f"LEFM {name}")
-        ax1.set_xlabel("opening displacement (mm)")
+            dd, pp, _ = lefm.branch(self.theory[name], self.p.length)
+            keep = dd <= 1.05 * dmax
+            ax1.plot(dd[keep] * 1e3, pp[keep], style, label=f"LEFM {name}")
+        ax1.set_xlabel(f"{self.displacement_name} (mm)")
         ax1.set_ylabel(f"load (N), width {self.p.width * 1e3:g} mm")
-        ax1.set_title("DCB: load against opening")
+        ax1.set_title(f"{self.name}: load against load-point displacement")
         ax1.legend()
         ax2.plot(table[:, 0], table[:, 2], "C0-", label="primary-bond front")
         if self.n_soft:
             ax2.plot(table[:, 0], table[:, 3], "C0--", label="softening-bond front")
-        dd = np.linspace(0, dmax, 200)
-        ax2.plot(dd * 1e3, self.theory["CBT"].crack_length(dd) * 1e3, "k--", label="LEFM CBT")
-        ax2.set_xlabel("opening displacement (mm)")
+        dd, _, aa = lefm.branch(self.theory["CBT"], self.p.length)
+        keep = dd <= 1.05 * dmax
+        ax2.plot(np.r_[0, dd[keep]] * 1e3, np.r_[aa[0], aa[keep]] * 1e3, "k--", label="LEFM CBT")
+        ax2.set_xlabel(f"{self.displacement_name} (mm)")
         ax2.set_ylabel("crack length from the load line (mm)")
-        ax2.set_title("DCB: crack growth")
+        ax2.set_title(f"{self.name}: crack growth")
         ax2.legend()
         fig.tight_layout()
         fig.savefig(path, dpi=120)
@@ -269,14 +293,14 @@ class DCB:
         return path
 
 
-def run_dcb(p, prefix="dcb", quiet=False):
-    """Build, run and post-process a DCB; writes PREFIX.csv, PREFIX.png, PREFIX-breaks.csv and
-    returns (DCB, table, summary dict)."""
+def run_dcb(p, prefix="dcb", quiet=False, test_class=None):
+    """Build, run and post-process a DCB (or *test_class*, e.g. ``delam.els.ELS``); writes
+    PREFIX.csv, PREFIX.png, PREFIX-breaks.csv and returns (test, table, summary dict)."""
     t0 = time.time()
-    test = DCB(p)
+    test = (test_class or DCB)(p)
     rec = runner.Recorder(test, interval=p.interval, quiet=quiet)
     if not quiet:
-        print(f"DCB: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
+        print(f"{test.name}: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
               f"{p.target / p.rate / O.dt:.3g} steps to {p.target * 1e3:g} mm", flush=True)
     runner.run()
     wall = time.time() - t0
@@ -289,7 +313,7 @@ def run_dcb(p, prefix="dcb", quiet=False):
 
 def summary_line(s):
     """One line: peak, its deviation from CBT, stiffness, propagation RMS, wall time, steps, sizes."""
-    return (f"DCB summary: peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
+    return (f"{s.get('name', 'DCB')} summary: peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
             f"propagation RMS {100 * s['propagation_rms']:.1f}%, wall {s['wall']:.0f} s, {s['steps']} steps, "

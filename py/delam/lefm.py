@@ -107,6 +107,11 @@ class FRMM:
         return (4 * (a + self.delta_I) ** 3 + 3 * (a + self.delta_II) ** 3
                 + (self.L + 2 * self.delta_I) ** 3) / (2 * self.E * self.B * self.h ** 3)
 
+    @property
+    def initial_stiffness(self):
+        """Load-point stiffness at the pre-crack [N/m]."""
+        return 1 / self.compliance(self.a0)
+
     def release_rates(self, P, a):
         """(G_I, G_II) [J/m^2] at load *P* [N] and crack length *a* [m]."""
         ebh = self.B ** 2 * self.E * self.h ** 3
@@ -122,3 +127,23 @@ class FRMM:
         """(P_c [N], delta_c [m]) at initiation."""
         p = self.critical_load(self.a0)
         return p, p * self.compliance(self.a0)
+
+
+def branch(theory, a_max, n=400):
+    """LEFM load-displacement curve of any of the tests above: the initiation line up to the peak,
+    then propagation at G = G_c, parametric in the crack length. Returns (delta [m], P [N], a [m])."""
+    p_c, d_c = theory.peak
+    a = np.linspace(theory.a0, a_max, n)
+    p = np.array([theory.critical_load(x) for x in a])
+    delta = p * np.array([theory.compliance(x) for x in a])
+    return (np.r_[0.0, delta], np.r_[0.0, p], np.r_[theory.a0, a])
+
+
+def propagation_load_at(theory, delta, a_max):
+    """LEFM load [N] on the propagation branch at load-point displacements *delta* [m]
+    (NaN where the branch does not reach, or before the peak)."""
+    d, p, _ = branch(theory, a_max)
+    d, p = d[1:], p[1:]
+    rising = np.r_[True, np.diff(d) > 0]
+    keep = np.logical_and.accumulate(rising)  # stable part: delta grows with a
+    return np.interp(delta, d[keep], p[keep], left=np.nan, right=np.nan)

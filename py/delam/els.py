@@ -1,0 +1,141 @@
+"""End-loaded split (mode II, ISO 15114) and fixed-ratio mixed mode (FRMM) tests.
+
+Both clamp the uncracked end (all particles with x >= length - clamp held) and load the first
+column of particles at the cracked end (x <= d) along z, free in x, y and rotation:
+ELS pushes both arms down together, FRMM pulls the upper arm up and leaves the lower arm free.
+The crack faces may touch and slide: the particles of the two interface layers get bounds, a
+collider finds their contacts, and a broken bond or a new contact is a frictional crack-face
+contact (``Law2_ScGeom_ParallelBondPhys_Brittle``). The load-point displacement is that of the
+loaded particles, the load the force on them, scaled to the specimen's width.
+
+Rates: the paper quotes 0.1 m/min for the ELS; the free length is 105 mm, whose first
+bending period is about 5 ms, so any opening rate below about 0.5 m/s reaches the peak
+(15 mm) after more than 5 periods. The ``fast`` presets use 0.5 m/s with local damping 0.3;
+check the ratio of kinetic to elastic energy with ``track_energy=True``.
+"""
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from yade import O
+from yade.wrapper import Bo1_Sphere_Aabb, InsertionSortCollider
+
+from delam import dcb, lefm
+
+ELS_STRENGTH = 48e6  # Pa, the paper's interfacial strength: k = tau^2 / (2 G_IIC) (Eq. 9)
+
+
+@dataclass(frozen=True)
+class ELSParams(dcb.DCBParams):
+    """ELS/FRMM parameters (SI). Defaults: the paper's ELS (section 5): free length 105 mm
+    (plus a 20 mm clamp), width 24 mm, 2h = 3.05 mm, a0 = 60 mm, E1 = 130 GPa, E2 = 8 GPa,
+    G = 6 GPa, G_IIC = 856 J/m^2 (G_IC taken equal), interface stiffness from the 48 MPa
+    strength, seven-bond A = 1, B = 8."""
+    length: float = 0.125
+    clamp: float = 0.02
+    width: float = 0.024
+    thickness: float = 3.05e-3
+    a0: float = 0.06
+    E2: float = 8e9
+    G12: float = 6e9
+    GIc: float = 856.0
+    GIIc: float = 856.0
+    A: float = 1.0
+    B: float = 8.0
+    kn: float = ELS_STRENGTH ** 2 / (2 * 856.0)
+    rate: float = 0.5
+    damping: float = 0.3
+    target: float = 20e-3
+
+
+PRESETS = {
+    "paper": dict(rate=0.1 / 60, damping=0.0),
+    "fast": dict(model_width=2 * 0.5083e-3, rate=0.5, damping=0.3),
+}
+#: FRMM (section 6): ELS material, a0 = 45 mm, G_c = G_IC = G_IIC, bond strength 48 MPa, A = 1, B = 2.
+FRMM_DEFAULTS = dict(a0=0.045, A=1.0, B=2.0, target=18e-3)
+
+
+def params(test="ELS", preset="fast", **overrides):
+    """ELSParams for ``ELS`` or ``FRMM`` with a preset and *overrides*."""
+    if preset not in PRESETS:
+        raise ValueError(f"preset must be one of {sorted(PRESETS)}, got {preset!r}")
+    if test not in ("ELS", "FRMM"):
+        raise ValueError(f"test must be 'ELS' or 'FRMM', got {test!r}")
+    base = {**(FRMM_DEFAULTS if test == "FRMM" else {}), **PRESETS[preset]}
+    return replace(ELSParams(), **{**base, **overrides})
+
+
+class ELS(dcb.DCB):
+    """End-loaded split: both arms pushed down at the cracked end, the other end clamped."""
+
+    name = "ELS"
+    displacement_name = "load-point displacement"
+    loaded_arms = ("upper", "lower")
+    direction = -1.0
+
+    def _groups(self):
+        p = self.p
+        return {"load_upper": (0, self.d, "upper"), "load_lower": (0, self.d, "lower"),
+                "clamp": (p.length - p.clamp, p.length, "both")}
+
+    @property
+    def loaded(self):
+        return self.upper + (self.lower if "lower" in self.loaded_arms else [])
+
+    @property
+    def free_length(self):
+        return self.p.length - self.p.clamp - self.x_load
+
+    def _boundary_conditions(self):
+        for i in self.lam.groups["clamp"]:
+            O.bodies[int(i)].state.blockedDOFs = "xyzXYZ"
+        for i in self.loaded:
+            O.bodies[i].state.blockedDOFs = "z"
+            O.bodies[i].state.vel = (0, 0, self.direction * self.p.rate)
+        # crack faces: only the two interface layers take part in contact detection
+        layers = self.p.layers
+        z_lo, z_hi = (layers - 1) * self.d, (layers + 1) * self.d
+        for b in O.bodies:
+            b.bounded = z_lo < b.state.pos[2] < z_hi
+        O.engines = O.engines[:1] + [InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * self.d)] + O.engines[1:]
+
+    def _static_bcs(self, held, u):
+        for i in self.lam.groups["clamp"]:
+            held[6 * int(i):6 * int(i) + 6] = True
+        for i in self.loaded:
+            held[6 * i + 2], u[6 * i + 2] = True, self.direction * 1e-3
+
+    def _static_load(self, f):
+        return self.direction * sum(f[6 * i + 2] for i in self.loaded) * self.scale
+
+    def _gap(self):
+        return self.direction * np.mean([O.bodies[i].state.pos[2] for i in self.loaded])
+
+    def load(self):
+        """Force on the loaded particles along the loading direction [N], for the specimen's width."""
+        return -self.direction * sum(O.forces.f(i)[2] for i in self.loaded) * self.scale
+
+    def _theory(self, corrected):
+        p = self.p
+        return lefm.ELS(p.E1, p.E2, p.G12, self.h, p.width, self.free_length, p.a0, p.GIIc, corrected=corrected)
+
+
+class FRMM(ELS):
+    """Fixed-ratio mixed mode: the upper arm pulled up at the cracked end, the lower arm free."""
+
+    name = "FRMM"
+    loaded_arms = ("upper",)
+    direction = 1.0
+
+    def _theory(self, corrected):
+        p = self.p
+        return lefm.FRMM(p.E1, p.E2, p.G12, self.h, p.width, self.free_length, p.a0, p.GIc, p.GIIc,
+                         corrected=corrected)
+
+    def mode_mixity(self):
+        """Mean G_I / G_II recorded by the broken interface bonds (primary and softening)."""
+        roles = np.asarray(self.lam.law.breakRole, int)
+        sel = roles >= 4
+        gI, gII = np.asarray(self.lam.law.breakGI)[sel], np.asarray(self.lam.law.breakGII)[sel]
+        return float(gI.sum() / gII.sum()) if gII.sum() > 0 else math.inf

@@ -1,0 +1,23 @@
+"""ELS delamination test, against LEFM (delam.els).
+
+    scripts/yade-env yade -n -x scripts/els.py
+    scripts/yade-env yade-batch --log @.log scripts/els.table scripts/els.py
+
+Paper's ELS (section 5): free length 105 mm from the clamp to the load line (a 20 mm
+clamp beyond), width 24 mm, 2h = 3.05 mm, a0 = 60 mm, E1 = 130 GPa, E2 = 8 GPa, G = 6 GPa,
+G_IIC = 856 J/m^2, interfacial strength 48 MPa (interface stiffness tau^2/(2 G_IIC)), seven-bond
+A = 1, B = 8. Boundary conditions: the uncracked end clamped, the first column of both arms
+pushed down together, the crack faces in frictional contact.
+
+PRESET: ``fast`` (default: a two-row slice scaled to the width, 0.5 m/s, damping 0.3) or
+``paper`` (the full width at 0.1 m/min). Any ELSParams field can be a column of a
+yade-batch table. Outputs: OUT.csv, OUT-breaks.csv, OUT.png and a summary line.
+"""
+from delam import dcb, els, runner
+
+p, out = runner.params_from_table(els.ELSParams, lambda preset="fast", **kw: els.params("ELS", preset, **kw),
+                                  out="els")
+test, curve, summary = dcb.run_dcb(p, prefix=out, test_class=els.ELS)
+print(dcb.summary_line(summary))
+
+print(f"wrote {out}.csv, {out}-breaks.csv, {out}.png")
