@@ -9,10 +9,11 @@ A = 4, B = 8, interface stiffness 1200 GPa/m, three representative layers per ar
 Boundary conditions (delam.dcb): the first column of particles of each arm is pulled apart
 along z, free to slide and rotate (the standard's hinges); the far end is free.
 
-PRESET selects a named set (delam.dcb.PRESETS): ``fast`` (default) simulates a slice two
-particle rows wide whose forces are scaled to the 10 mm width, opened at 2.5 m/s with local
-damping 0.3 and the tip-energy correction (doc/tutorial.md); ``paper`` is the full 10 mm width
-at the paper's 0.1 m/s (about 5.5 million steps: days on this machine). Any DCBParams field can
+PRESET selects a named set (delam.dcb.PRESETS): ``fast`` (default) keeps the paper's material,
+layers and interface on a shorter specimen (L = 100 mm, a0 = 30 mm) sliced to two particle rows
+(forces scaled to the 10 mm width), opened at 1 m/s with local damping 0.2 and the tip-energy
+correction (doc/tutorial.md); ``paper`` is the paper's full specimen at 0.1 m/s (about 5.5
+million steps: days on this machine). Any DCBParams field can
 be a column of a yade-batch table (Python literals, SI units). Outputs, in the working
 directory: OUT.csv (the curve), OUT-breaks.csv (every bond break), OUT.png (load-opening
 with SBT and CBT LEFM, crack length), and a summary line.

@@ -59,3 +59,12 @@ def test_tip_correction_brings_initiation_to_lefm(layers):
     t = dcb.DCB(dcb.params("paper", layers=layers, model_width=2 * d, tip_correction=True, **SHORT))
     assert 0.4 < t.eta < 0.9
     assert t.static_first_break_load() / t.theory["CBT"].peak[0] == pytest.approx(1.0, abs=0.05)
+
+
+@pytest.mark.parametrize("bad", [dict(rate=0), dict(rate=-1.0), dict(target=float("nan")), dict(damping=1.0),
+                                 dict(dt_safety=2.0), dict(model_width=0.02), dict(interval=0),
+                                 dict(a0=0.2), dict(layers=0), dict(GIc=-1.0), dict(model="two-bond")])
+def test_bad_parameters_name_the_field(bad):
+    key = next(iter(bad))
+    with pytest.raises(ValueError, match=key if key != "model" else "model"):
+        dcb.DCB(dcb.params("fast", **bad))

@@ -52,12 +52,15 @@ class DCBParams:
     vtk_interval: int = 20000
 
 
-#: Named presets: ``paper`` is the paper's setup; ``fast`` a thin slice (two rows of particles)
-#: loaded faster with some damping, with the tip-energy correction, a real DCB that runs in
-#: minutes (doc/tutorial.md).
+#: Named presets: ``paper`` is the paper's setup. ``fast`` keeps the paper's material, layers and
+#: interface on a shorter specimen (L = 100 mm, a0 = 30 mm: its arms' first bending period is
+#: 0.36 ms instead of 1 ms) sliced to two rows of particles, opened at 1 m/s with local damping
+#: 0.2 (about 19 bending periods over the run: quasi-static) and the tip-energy correction: a
+#: real DCB against LEFM in minutes (doc/tutorial.md).
 PRESETS = {
     "paper": {},
-    "fast": dict(model_width=2 * 0.54e-3, rate=2.5, damping=0.3, tip_correction=True),
+    "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, rate=1.0, damping=0.2,
+                 tip_correction=True),
 }
 
 
@@ -68,6 +71,25 @@ def params(preset="paper", **overrides):
     return replace(DCBParams(), **{**PRESETS[preset], **overrides})
 
 
+def check_params(p):
+    """Raise ValueError naming the first DCBParams field (or subclass field) that cannot work."""
+    from delam.calibration import check_positive
+    for name in ("rate", "target", "dt_safety", "width", "thickness"):
+        check_positive(name, getattr(p, name))
+    if p.model_width is not None:
+        check_positive("model_width", p.model_width)
+        if p.model_width > p.width:
+            raise ValueError(f"model_width ({p.model_width}) must not exceed width ({p.width})")
+    if not 0 <= p.damping < 1:
+        raise ValueError(f"damping must lie in [0, 1), got {p.damping!r}")
+    if p.dt_safety > 1.4:
+        raise ValueError(f"dt_safety must be at most 1.4 (the step sqrt(2 m / k) is the stability bound), got {p.dt_safety}")
+    if not (isinstance(p.layers, int) and p.layers >= 1):
+        raise ValueError(f"layers must be an integer >= 1, got {p.layers!r}")
+    if not (isinstance(p.interval, int) and p.interval >= 1):
+        raise ValueError(f"interval must be an integer >= 1, got {p.interval!r}")
+
+
 class DCB:
     """A DCB scene: build it, run it, post-process it."""
 
@@ -75,6 +97,7 @@ class DCB:
     displacement_name = "opening displacement"
 
     def __init__(self, p):
+        check_params(p)
         self.p = p
         self.h = p.thickness / 2
         self.d = self.h / p.layers
