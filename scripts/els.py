@@ -13,11 +13,6 @@ PRESET: ``fast`` (default: a two-row slice scaled to the width, 0.5 m/s, damping
 ``paper`` (the full width at 0.1 m/min). Any ELSParams field can be a column of a
 yade-batch table. Outputs: OUT.csv, OUT-breaks.csv, OUT.png and a summary line.
 """
-from delam import dcb, els, runner
+from delam import els
 
-p, out = runner.params_from_table(els.ELSParams, lambda preset="fast", **kw: els.params("ELS", preset, **kw),
-                                  out="els")
-test, curve, summary = dcb.run_dcb(p, prefix=out, test_class=els.ELS)
-print(dcb.summary_line(summary))
-
-print(f"wrote {out}.csv, {out}-breaks.csv, {out}.png")
+els.main("ELS")

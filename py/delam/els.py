@@ -138,4 +138,21 @@ class FRMM(ELS):
         roles = np.asarray(self.lam.law.breakRole, int)
         sel = roles >= 4
         gI, gII = np.asarray(self.lam.law.breakGI)[sel], np.asarray(self.lam.law.breakGII)[sel]
+        if not np.any(sel):
+            return math.nan  # no interface bond broke
         return float(gI.sum() / gII.sum()) if gII.sum() > 0 else math.inf
+
+
+def main(test):
+    """What ``scripts/els.py`` and ``scripts/frmm.py`` do: read a table line, run, summarise."""
+    from delam import runner
+    cls = ELS if test == "ELS" else FRMM
+    p, out = runner.params_from_table(ELSParams, lambda preset="fast", **kw: params(test, preset, **kw),
+                                      out=test.lower())
+    t, _, summary = dcb.run_dcb(p, prefix=out, test_class=cls)
+    print(dcb.summary_line(summary))
+    if test == "FRMM":
+        mix = t.mode_mixity()
+        print("FRMM mode mixity of the broken interface bonds: " +
+              ("none broke" if math.isnan(mix) else f"G_I/G_II = {mix:.2f}") + " (LEFM 4/3)")
+    print(f"wrote {out}.csv, {out}-breaks.csv, {out}.png")

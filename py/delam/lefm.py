@@ -15,7 +15,22 @@ def root_rotation(E11, E22, G13, h):
     return chi * h, 0.42 * chi * h
 
 
-class DCB:
+class Reference:
+    """What the three tests share: stiffness and initiation from compliance(a) and critical_load(a)."""
+
+    @property
+    def initial_stiffness(self):
+        """Load-point stiffness at the pre-crack [N/m]."""
+        return 1 / self.compliance(self.a0)
+
+    @property
+    def peak(self):
+        """(P_c [N], delta_c [m]) at initiation."""
+        p = self.critical_load(self.a0)
+        return p, p * self.compliance(self.a0)
+
+
+class DCB(Reference):
     """Double cantilever beam: arm thickness *h*, width *B*, pre-crack *a0* (from the load line)."""
 
     def __init__(self, E11, E22, G13, h, B, a0, GIc, corrected=True):
@@ -32,29 +47,10 @@ class DCB:
         ae = a + self.delta_I
         return self.B / ae * math.sqrt(self.G * self.E * self.h ** 3 / 12)
 
-    @property
-    def initial_stiffness(self):
-        """Load-line stiffness at the pre-crack [N/m]."""
-        return 1 / self.compliance(self.a0)
-
-    @property
-    def peak(self):
-        """(P_c [N], delta_c [m]) at initiation."""
-        p = self.critical_load(self.a0)
-        return p, p * self.compliance(self.a0)
 
     def propagation_load(self, delta):
         """P [N] on the propagation branch at opening *delta* [m] (the same for SBT and CBT)."""
         return self.B * (self.E * self.h ** 3 * self.G ** 3 / 27) ** 0.25 / np.sqrt(delta)
-
-    def curve(self, delta_max, n=400):
-        """Load-opening curve (delta [m], P [N]): linear up to the peak, then the propagation branch."""
-        p_c, d_c = self.peak
-        delta = np.linspace(0, delta_max, n)
-        load = np.where(delta <= d_c, delta / self.compliance(self.a0), 0.0)
-        tail = delta > d_c
-        load[tail] = self.propagation_load(delta[tail])
-        return delta, load
 
     def crack_length(self, delta):
         """Crack length [m] on the propagation branch at opening *delta* [m] (a0 before the peak)."""
@@ -66,7 +62,7 @@ class DCB:
         return np.maximum(a, self.a0)
 
 
-class ELS:
+class ELS(Reference):
     """End-loaded split (ISO 15114): free length *L* from the clamp to the load line, crack *a0*."""
 
     def __init__(self, E11, E22, G13, h, B, L, a0, GIIc, corrected=True):
@@ -82,19 +78,9 @@ class ELS:
         """Load [N] at which G_II = G_IIC, G_II = 9 P^2 (a + Delta_II)^2 / (4 B^2 E h^3)."""
         return 2 * self.B / (3 * (a + self.delta_II)) * math.sqrt(self.G * self.E * self.h ** 3)
 
-    @property
-    def initial_stiffness(self):
-        """Load-point stiffness at the pre-crack [N/m]."""
-        return 1 / self.compliance(self.a0)
-
-    @property
-    def peak(self):
-        """(P_c [N], delta_c [m]) at initiation."""
-        p = self.critical_load(self.a0)
-        return p, p * self.compliance(self.a0)
 
 
-class FRMM:
+class FRMM(Reference):
     """Fixed-ratio mixed mode (upper arm loaded), Williams' global partition; linear criterion."""
 
     def __init__(self, E11, E22, G13, h, B, L, a0, GIc, GIIc, corrected=True):
@@ -107,11 +93,6 @@ class FRMM:
         return (4 * (a + self.delta_I) ** 3 + 3 * (a + self.delta_II) ** 3
                 + (self.L + 2 * self.delta_I) ** 3) / (2 * self.E * self.B * self.h ** 3)
 
-    @property
-    def initial_stiffness(self):
-        """Load-point stiffness at the pre-crack [N/m]."""
-        return 1 / self.compliance(self.a0)
-
     def release_rates(self, P, a):
         """(G_I, G_II) [J/m^2] at load *P* [N] and crack length *a* [m]."""
         ebh = self.B ** 2 * self.E * self.h ** 3
@@ -121,12 +102,6 @@ class FRMM:
         """Load [N] at which G_I/G_IC + G_II/G_IIC = 1."""
         gI, gII = self.release_rates(1.0, a)
         return 1 / math.sqrt(gI / self.GIc + gII / self.GIIc)
-
-    @property
-    def peak(self):
-        """(P_c [N], delta_c [m]) at initiation."""
-        p = self.critical_load(self.a0)
-        return p, p * self.compliance(self.a0)
 
 
 def branch(theory, a_max, n=400):
