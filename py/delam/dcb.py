@@ -199,15 +199,12 @@ class DCB:
             "bonded='int(i.phys.bonded)', force='i.phys.normalForce.norm()'))"))]
 
     def _static_opening(self, skip=()):
-        """Linear statics for an opening of 1 mm: (displacements N x 6, load [N], energy [J])."""
-        from scipy.sparse.linalg import spsolve
+        """Linear statics for a 1 mm load-point move: (displacements N x 6, load [N], energy [J])."""
         from delam import statics
         k = statics.stiffness_matrix(skip)
         held, u = np.zeros(k.shape[0], bool), np.zeros(k.shape[0])
         self._static_bcs(held, u)
-        free = ~held
-        u[free] = spsolve(k[free][:, free].tocsc(), -k[free][:, held] @ u[held])
-        f = k @ u
+        f = k @ statics.solve(k, held, u)
         return u.reshape(-1, 6), self._static_load(f), 0.5 * u @ f
 
     def _static_load(self, f):

@@ -54,6 +54,24 @@ def stiffness_matrix(skip=()):
                       shape=(n_dof, n_dof)).tocsr()
 
 
+def solve(k, held, u, f=None):
+    """Solve K u = f for the free DOFs, with the DOFs *held* (bool array) kept at their values in
+    *u*; *f* the applied nodal forces (zero if None). Returns u (the same array, filled in)."""
+    free = ~held
+    rhs = -k[free][:, held] @ u[held]
+    if f is not None:
+        rhs = rhs + f[free]
+    u[free] = spsolve(k[free][:, free].tocsc(), rhs)
+    return u
+
+
+def _hold(n_dof, fixed):
+    held = np.zeros(n_dof, bool)
+    for a in range(6):
+        held[6 * np.asarray(fixed, int) + a] = True
+    return held
+
+
 def prescribed_displacement_reaction(fixed, moved, displacement):
     """Static solve with particles *fixed* (all 6 DOFs held) and particles *moved* by the vector
     *displacement* [m]: only its non-zero components are held (as a velocity imposed along one
@@ -62,20 +80,13 @@ def prescribed_displacement_reaction(fixed, moved, displacement):
     Returns (reaction force on the moved particles [N] as a 3-vector, displacement field N x 6).
     """
     k = stiffness_matrix()
-    n_dof = k.shape[0]
-    u = np.zeros(n_dof)
-    held = np.zeros(n_dof, bool)
-    fixed, moved = np.asarray(fixed, int), np.asarray(moved, int)
-    for a in range(6):
-        held[6 * fixed + a] = True
+    held, u = _hold(k.shape[0], fixed), np.zeros(k.shape[0])
+    moved = np.asarray(moved, int)
     for a in range(3):
         if displacement[a] != 0:
             held[6 * moved + a] = True
             u[6 * moved + a] = displacement[a]
-    free = ~held
-    rhs = -k[free][:, held] @ u[held]
-    u[free] = spsolve(k[free][:, free].tocsc(), rhs)
-    force = k @ u
+    force = k @ solve(k, held, u)
     reaction = np.array([force[6 * moved + a].sum() for a in range(3)])
     return reaction, u.reshape(-1, 6)
 
@@ -85,16 +96,9 @@ def load_response(fixed, loaded, total_force):
     shared equally by the particles *loaded*; returns (mean displacement of the loaded particles [m]
     as a 3-vector, displacement field N x 6)."""
     k = stiffness_matrix()
-    n_dof = k.shape[0]
-    fixed, loaded = np.asarray(fixed, int), np.asarray(loaded, int)
-    held = np.zeros(n_dof, bool)
-    for a in range(6):
-        held[6 * fixed + a] = True
-    f = np.zeros(n_dof)
+    held, u, f = _hold(k.shape[0], fixed), np.zeros(k.shape[0]), np.zeros(k.shape[0])
+    loaded = np.asarray(loaded, int)
     for a in range(3):
         f[6 * loaded + a] = total_force[a] / len(loaded)
-    u = np.zeros(n_dof)
-    free = ~held
-    u[free] = spsolve(k[free][:, free].tocsc(), f[free])
-    u = u.reshape(-1, 6)
+    u = solve(k, held, u, f).reshape(-1, 6)
     return u[loaded, :3].mean(axis=0), u
