@@ -1,8 +1,6 @@
 """Calibration cantilever: beam theory from the material constants alone."""
-import math
 
 import pytest
-from yade import O
 
 from delam import cantilever
 

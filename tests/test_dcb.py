@@ -3,7 +3,6 @@ import math
 
 import numpy as np
 import pytest
-from yade import O
 
 from delam import dcb, runner
 

@@ -7,7 +7,6 @@ fracture energy times the patch area once every interface bond has broken.
 """
 import math
 
-import numpy as np
 import pytest
 from yade import O
 from yade.minieigenHP import Vector3

@@ -2,7 +2,6 @@
 
 64.8 x 10 x 1.62 mm, the first 1 mm loaded at the free end (x = 0), the last 13.8 mm clamped.
 """
-import math
 
 import numpy as np
 from yade import O

@@ -10,7 +10,7 @@ slice of it: its forces are scaled by width / model_width.
 """
 import math
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from yade import O, utils
@@ -18,7 +18,6 @@ from yade import O, utils
 from delam import lefm, packing, runner
 from delam.packing import Interface, Ply
 
-D_ROWS = math.sqrt(3) / 2
 
 
 @dataclass(frozen=True)
@@ -340,4 +339,4 @@ def summary_line(s):
             f"{s['particles']} particles, {s['bonds']} bonds")
 
 
-__all__ = ["DCBParams", "PRESETS", "params", "DCB", "run_dcb", "summary_line", "asdict"]
+__all__ = ["DCBParams", "PRESETS", "params", "DCB", "run_dcb", "summary_line"]
