@@ -25,29 +25,17 @@ void Law2_ScGeom_ParallelBondPhys_Brittle::elasticMoments(
 	phys.twistingMoment = (role.ks * s.polar * geom.getTwist()) * geom.normal;
 }
 
-// Tractions of the parallel bond and their energy release rates G_I = <sigma>^2/(2 k_n), G_II = tau^2/(2 k_s) (Eqs. 4-9).
+// Tractions of the parallel bond and their energy release rates (Eqs. 4-9).
 Law2_ScGeom_ParallelBondPhys_Brittle::Release Law2_ScGeom_ParallelBondPhys_Brittle::release(
         const ScGeom& geom, const ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const
 {
-	Real sigma = -phys.normalForce.dot(geom.normal) / s.area;
-	Real tau   = phys.shearForce.norm() / s.area;
-	if (role.moments) {
-		sigma += role.momentFactor * phys.bendingMoment.norm() * s.radius / s.inertia;
-		tau += role.momentFactor * phys.twistingMoment.norm() * s.radius / s.polar;
-	}
-	const Real tension = math::max(sigma, Real(0));
-	return Release { tension * tension / (2 * role.kn), (role.ks > 0) ? tau * tau / (2 * role.ks) : Real(0) };
+	return role.release(-phys.normalForce.dot(geom.normal), phys.shearForce.norm(), phys.bendingMoment.norm(), phys.twistingMoment.norm(), s);
 }
 
 Real Law2_ScGeom_ParallelBondPhys_Brittle::storedEnergy(const ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const
 {
-	Real energy = 0.5 * phys.normalForce.squaredNorm() / phys.kn;
-	if (phys.ks > 0) energy += 0.5 * phys.shearForce.squaredNorm() / phys.ks;
-	if (role.moments) {
-		energy += 0.5 * phys.bendingMoment.squaredNorm() / (role.kn * s.inertia);
-		if (role.ks > 0) energy += 0.5 * phys.twistingMoment.squaredNorm() / (role.ks * s.polar);
-	}
-	return energy;
+	return role.storedEnergy(
+	        phys.normalForce.squaredNorm(), phys.shearForce.squaredNorm(), phys.bendingMoment.squaredNorm(), phys.twistingMoment.squaredNorm(), s);
 }
 
 void Law2_ScGeom_ParallelBondPhys_Brittle::breakBond(const ScGeom& geom, ParallelBondPhys& phys, const Release& g, Real energy, const Interaction* I)
@@ -55,17 +43,7 @@ void Law2_ScGeom_ParallelBondPhys_Brittle::breakBond(const ScGeom& geom, Paralle
 	if (scene->trackEnergy) scene->energy->add(energy, "bondFracture", fractureIx, /*reset*/ false);
 	if (recordBreaks) {
 #pragma omp critical(ParallelBondBreakRecord)
-		{
-			breakIter.push_back(int(scene->iter));
-			breakTime.push_back(scene->time);
-			breakPos.push_back(geom.contactPoint);
-			breakNormal.push_back(geom.normal);
-			breakIds.push_back(Vector2i(I->getId1(), I->getId2()));
-			breakRole.push_back(phys.role->id);
-			breakGI.push_back(g.GI);
-			breakGII.push_back(g.GII);
-			breakEnergy.push_back(energy);
-		}
+		breaks->add(scene->iter, scene->time, geom.contactPoint, geom.normal, I->getId1(), I->getId2(), phys.role->id, g.GI, g.GII, energy);
 	}
 	phys.bonded      = false;
 	phys.normalForce = phys.shearForce = phys.bendingMoment = phys.twistingMoment = Vector3r::Zero();
@@ -84,14 +62,8 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::crackFaceContact(ScGeom& geom, Parall
 	phys.normalForce = fn * geom.normal;
 	geom.rotate(phys.shearForce);
 	phys.shearForce -= phys.ks * geom.shearIncrement();
-	const Real maxFs = fn * phys.tangensOfFrictionAngle, fs = phys.shearForce.norm();
-	if (fs > maxFs) {
-		const Vector3r trial = phys.shearForce;
-		phys.shearForce *= maxFs / fs;
-		if (scene->trackEnergy and phys.ks > 0) {
-			scene->energy->add((trial - phys.shearForce).dot(phys.shearForce) / phys.ks, "contactFriction", frictionIx, /*reset*/ false);
-		}
-	}
+	const Real slip  = ParallelBondPhys::coulombSlip(fn, phys.tangensOfFrictionAngle, phys.ks, phys.shearForce);
+	if (scene->trackEnergy and slip != 0) scene->energy->add(slip, "contactFriction", frictionIx, /*reset*/ false);
 	if (scene->trackEnergy) {
 		Real elastic = 0.5 * fn * fn / phys.kn;
 		if (phys.ks > 0) elastic += 0.5 * phys.shearForce.squaredNorm() / phys.ks;
@@ -147,7 +119,7 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::go(shared_ptr<IGeom>& ig, shared_ptr<
 		                             << "' has moments but the geometry is not ScGeom6D: moments ignored (use Ig2_Sphere_Sphere_ScGeom6D)");
 	if (role.breakable) {
 		const Release g = release(geom, phys, role, section);
-		if (g.GI / role.GIc + g.GII / role.GIIc >= 1) { // Eq. 10
+		if (role.fails(g)) { // Eq. 10
 			breakBond(geom, phys, g, storedEnergy(phys, role, section), I);
 			// Particles pressed together go on as a crack-face contact from the next step.
 			return neverErase or geom.penetrationDepth > 0;
@@ -156,19 +128,6 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::go(shared_ptr<IGeom>& ig, shared_ptr<
 	if (scene->trackEnergy) scene->energy->add(storedEnergy(phys, role, section), "bondElastic", elasticIx, /*reset*/ true);
 	applyForces(geom, phys, I, geom6 != nullptr);
 	return true;
-}
-
-void Law2_ScGeom_ParallelBondPhys_Brittle::clearBreaks()
-{
-	breakIter.clear();
-	breakTime.clear();
-	breakPos.clear();
-	breakNormal.clear();
-	breakIds.clear();
-	breakRole.clear();
-	breakGI.clear();
-	breakGII.clear();
-	breakEnergy.clear();
 }
 
 } // namespace yade

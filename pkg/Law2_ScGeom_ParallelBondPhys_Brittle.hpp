@@ -1,6 +1,7 @@
 // Linear elastic, brittle parallel bond failing by the mode-mixity criterion (paper Eqs. 4-10).
 #pragma once
 
+#include "ParallelBondBreakRecord.hpp"
 #include "ParallelBondPhys.hpp"
 #include <core/Dispatching.hpp>
 #include <pkg/dem/ScGeom.hpp>
@@ -8,10 +9,7 @@
 namespace yade {
 
 class Law2_ScGeom_ParallelBondPhys_Brittle : public LawFunctor {
-	// Energy release rates of the current tractions [J/m²].
-	struct Release {
-		Real GI, GII;
-	};
+	using Release = ParallelBondRole::Release;
 	void    elasticForces(const ScGeom& geom, ParallelBondPhys& phys, const ParallelBondRole& role, Real area) const;
 	void    elasticMoments(const ScGeom6D& geom, ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const;
 	Release release(const ScGeom& geom, const ParallelBondPhys& phys, const ParallelBondRole& role, const ParallelBondRole::Section& s) const;
@@ -22,7 +20,6 @@ class Law2_ScGeom_ParallelBondPhys_Brittle : public LawFunctor {
 
 public:
 	bool go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) override;
-	void clearBreaks();
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ParallelBondPhys_Brittle,LawFunctor,
 		"Parallel bond, linear elastic and brittle (paper section 2, Eqs. 4-10), for :yref:`ParallelBondPhys` made by :yref:`Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys`.\n\n"
@@ -33,17 +30,9 @@ public:
 		"Bonds need the relative velocity at the contact point: give the scene's :yref:`Ig2_Sphere_Sphere_ScGeom` :yref:`avoidGranularRatcheting<Ig2_Sphere_Sphere_ScGeom.avoidGranularRatcheting>` = False "
 		"(otherwise the shear increment of a bond whose length $L$ differs from $R_1+R_2$ is scaled by $(R_1+R_2)/L$); ``delam.check_engines()`` checks it.\n\n"
 		"With :yref:`O.trackEnergy<Omega.trackEnergy>`, ``bondElastic`` (stored in intact bonds), ``bondFracture`` (released at breaks, cumulative), ``contactElastic`` and ``contactFriction`` (crack faces) go into :yref:`O.energy<Omega.energy>`; without it no energy is computed.",
-		((bool,recordBreaks,false,,"Record every break in the ``break*`` lists; nothing is recorded otherwise."))
+		((bool,recordBreaks,false,,"Record every break in :yref:`breaks<Law2_ScGeom_ParallelBondPhys_Brittle.breaks>`; nothing is recorded otherwise."))
+		((shared_ptr<ParallelBondBreakRecord>,breaks,new ParallelBondBreakRecord,,"The break record (may be shared with a :yref:`ParallelBondEngine`)."))
 		((bool,neverErase,false,,"Keep broken interactions whose particles do not touch (for another law acting on them)."))
-		((std::vector<int>,breakIter,,Attr::readonly,"Iteration of each recorded break [-]."))
-		((std::vector<Real>,breakTime,,Attr::readonly,"Time of each recorded break [s]."))
-		((std::vector<Vector3r>,breakPos,,Attr::readonly,"Contact point of each recorded break [m]."))
-		((std::vector<Vector3r>,breakNormal,,Attr::readonly,"Bond normal (from particle 1 to 2) at each recorded break [-]."))
-		((std::vector<Vector2i>,breakIds,,Attr::readonly,"Particle ids of each recorded break [-]."))
-		((std::vector<int>,breakRole,,Attr::readonly,"Role :yref:`id<ParallelBondRole.id>` of each recorded break [-]."))
-		((std::vector<Real>,breakGI,,Attr::readonly,"Mode I energy release rate $G_I$ at failure [J/m²]."))
-		((std::vector<Real>,breakGII,,Attr::readonly,"Mode II energy release rate $G_{II}$ at failure [J/m²]."))
-		((std::vector<Real>,breakEnergy,,Attr::readonly,"Elastic energy released by each break [J]."))
 		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
 		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))
 		((int,contactIx,-1,(Attr::hidden|Attr::noSave),"Index of ``contactElastic`` in :yref:`O.energy<Omega.energy>`."))
@@ -51,7 +40,6 @@ public:
 		,
 		/* ctor */,
 		/* py */
-		.def("clearBreaks",&Law2_ScGeom_ParallelBondPhys_Brittle::clearBreaks,"Empty the break record.")
 	);
 	// clang-format on
 	FUNCTOR2D(ScGeom, ParallelBondPhys);

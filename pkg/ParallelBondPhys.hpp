@@ -9,6 +9,15 @@ namespace yade {
 class ParallelBondPhys : public FrictPhys {
 public:
 	virtual ~ParallelBondPhys() = default;
+	// Coulomb limit of a crack-face contact: caps the shear force *fs* at tanPhi * fn; returns the energy dissipated by the slip [J].
+	static Real coulombSlip(Real fn, Real tanPhi, Real ks, Vector3r& fs)
+	{
+		const Real maxFs = fn * tanPhi, norm = fs.norm();
+		if (norm <= maxFs) return 0;
+		const Vector3r trial = fs;
+		fs *= maxFs / norm;
+		return (ks > 0) ? (trial - fs).dot(fs) / ks : Real(0);
+	}
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParallelBondPhys,FrictPhys,
 		"Interaction physics of a parallel bond (paper section 2, Fig. 1-2) used by :yref:`Law2_ScGeom_ParallelBondPhys_Brittle`. "

@@ -27,6 +27,33 @@ public:
 		const Real a = Mathr::PI * r * r;
 		return Section { r, a, 0.25 * a * r * r, 0.5 * a * r * r };
 	}
+	// Energy release rates [J/m²] of a bond's tractions, G_I = <sigma>^2/(2 k_n) and G_II = tau^2/(2 k_s) (Eqs. 4-9).
+	struct Release {
+		Real GI, GII;
+	};
+	// fn: normal force, tension positive [N]; fs, mb, mt: magnitudes of shear force [N], bending and twisting moment [N·m].
+	Release release(Real fn, Real fs, Real mb, Real mt, const Section& s) const
+	{
+		Real sigma = fn / s.area, tau = fs / s.area;
+		if (moments) {
+			sigma += momentFactor * mb * s.radius / s.inertia;
+			tau += momentFactor * mt * s.radius / s.polar;
+		}
+		const Real tension = math::max(sigma, Real(0));
+		return Release { tension * tension / (2 * kn), (ks > 0) ? tau * tau / (2 * ks) : Real(0) };
+	}
+	bool fails(const Release& g) const { return g.GI / GIc + g.GII / GIIc >= 1; } // Eq. 10
+	// Elastic energy held by a bond [J], from the squared force and moment magnitudes.
+	Real storedEnergy(Real fn2, Real fs2, Real mb2, Real mt2, const Section& s) const
+	{
+		Real energy = 0.5 * fn2 / (kn * s.area);
+		if (ks > 0) energy += 0.5 * fs2 / (ks * s.area);
+		if (moments) {
+			energy += 0.5 * mb2 / (kn * s.inertia);
+			if (ks > 0) energy += 0.5 * mt2 / (ks * s.polar);
+		}
+		return energy;
+	}
 	void postLoad(ParallelBondRole&);
 
 	// clang-format off

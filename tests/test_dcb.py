@@ -37,7 +37,7 @@ def test_reduced_dcb_run(model):
     s = test.summary(table, 0.0)
     assert s["stiffness_error"] == pytest.approx(0, abs=0.10)
     law = test.lam.law
-    roles = np.array(law.breakRole)
+    roles = np.array(law.breaks.role)
     assert np.count_nonzero(roles == 4) > 3
     if model == "one-bond":
         first = int(np.argmax(table[:, 4] > 0))
@@ -45,7 +45,7 @@ def test_reduced_dcb_run(model):
         assert p_first == pytest.approx(static_first, rel=0.05)
         # every broken interface bond released G_IC over its share of the interface
         a_p = test.lam.roles["primary"].radiusMultiplier ** 2 * math.pi * (d / 2) ** 2
-        released = np.array(law.breakEnergy)[roles == 4]
+        released = np.array(law.breaks.energy)[roles == 4]
         assert np.allclose(released / a_p, 643.0, rtol=0.02)
 
 

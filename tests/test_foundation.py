@@ -6,9 +6,10 @@ from yade import O, utils
 from yade.wrapper import (AbiProbe, ForceResetter, Ig2_Sphere_Sphere_ScGeom, InteractionLoop,
                           Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys, LatticeBuilder,
                           Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator,
-                          ParallelBondMat, ParallelBondPhys, ParallelBondRole)
+                          ParallelBondBreakRecord, ParallelBondEngine, ParallelBondMat, ParallelBondPhys,
+                          ParallelBondRole)
 
-OUR_CLASSES = [ParallelBondRole, ParallelBondMat, ParallelBondPhys,
+OUR_CLASSES = [ParallelBondRole, ParallelBondMat, ParallelBondPhys, ParallelBondEngine, ParallelBondBreakRecord,
                Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
                Law2_ScGeom_ParallelBondPhys_Brittle, AbiProbe, LatticeBuilder]
 
@@ -70,7 +71,7 @@ def test_every_class_and_attribute_is_documented_with_a_unit(cls):
     own = set(cls().dict()) - set(cls.__base__().dict()) if cls.__base__.__name__ != "Serializable" \
         else set(cls().dict())
     assert own or cls in (ParallelBondMat, LatticeBuilder)
-    for method in ("addSpheres", "addBonds", "bond", "clearBreaks"):
+    for method in ("addSpheres", "addBonds", "bond", "clear", "adopt", "countIntact"):
         if hasattr(cls, method):
             assert len(getattr(cls, method).__doc__ or "") > 60, method
     for name in own:

@@ -82,7 +82,7 @@ def test_compression_never_breaks_and_crack_faces_rub():
     uc = r.sigmaC / KN
     displace(1, -10 * uc * n)
     inter = bond(0, 1)
-    assert inter.phys.bonded and len(law.breakIter) == 0
+    assert inter.phys.bonded and len(law.breaks) == 0
     assert -tractions(inter)[0] * AREA == pytest.approx(KN * AREA * 10 * uc, rel=1e-9)
     assert O.forces.f(1).dot(n) > 0  # pushed back
     # shear under compression up to the shear strength: the bond breaks, the faces stay in contact
@@ -93,7 +93,7 @@ def test_compression_never_breaks_and_crack_faces_rub():
     assert bond(0, 1).phys.bonded
     displace(1, 2e-6 * us * t)
     inter = bond(0, 1)
-    assert inter is not None and not inter.phys.bonded and len(law.breakIter) == 1
+    assert inter is not None and not inter.phys.bonded and len(law.breaks) == 1
     pen = inter.geom.penetrationDepth
     assert pen == pytest.approx(0.5 * uc, rel=1e-4)  # less the second-order opening of the shear
     fn = inter.phys.normalForce.dot(inter.geom.normal)
@@ -173,7 +173,7 @@ def two_bond_failure(rotation):
     last = None
     for _ in range(6000):
         O.step()
-        if law.breakIter:
+        if len(law.breaks):
             return last, O.iter
         last = O.forces.f(1).norm()
     raise AssertionError("no break")
@@ -214,7 +214,7 @@ def test_save_and_resume_reproduce_an_uninterrupted_run(tmp_path):
     O.run(100, True)
     path = str(tmp_path / "mid.yade.gz")
     O.save(path)
-    assert len(law.breakIter) == 0
+    assert len(law.breaks) == 0
     O.run(600, True)
     ref_breaks, ref_state = delam.break_record(O.engines[1].lawDispatcher.functors[0]), state()
     assert len(ref_breaks["iter"]) == 5

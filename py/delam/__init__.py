@@ -9,6 +9,6 @@ in ``yade.wrapper`` like YADE's own classes.
 """
 
 from delam.breaks import break_record, write_break_record  # noqa: F401
-from delam.engines import bond_engines, check_engines  # noqa: F401
+from delam.engines import bond_engines, check_engines, fast_bonds  # noqa: F401
 
-__all__ = ["break_record", "write_break_record", "bond_engines", "check_engines"]
+__all__ = ["break_record", "write_break_record", "bond_engines", "check_engines", "fast_bonds"]

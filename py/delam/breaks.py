@@ -1,32 +1,33 @@
-"""The break record of Law2_ScGeom_ParallelBondPhys_Brittle as numpy arrays."""
+"""The break record (ParallelBondBreakRecord) of the law functor or the bond engine as numpy arrays."""
 
 import numpy as np
 
-#: Columns of the record: name -> (law attribute, unit).
+#: Columns of the record: ParallelBondBreakRecord attribute -> unit.
 COLUMNS = {
-    "iter": ("breakIter", "-"),
-    "time": ("breakTime", "s"),
-    "pos": ("breakPos", "m"),
-    "normal": ("breakNormal", "-"),
-    "ids": ("breakIds", "-"),
-    "role": ("breakRole", "-"),
-    "GI": ("breakGI", "J/m^2"),
-    "GII": ("breakGII", "J/m^2"),
-    "energy": ("breakEnergy", "J"),
+    "iter": "-",
+    "time": "s",
+    "pos": "m",
+    "normal": "-",
+    "ids": "-",
+    "role": "-",
+    "GI": "J/m^2",
+    "GII": "J/m^2",
+    "energy": "J",
 }
 
 
 def break_record(law):
     """Return the breaks recorded by *law* as a dict of numpy arrays.
 
-    *law* is a ``Law2_ScGeom_ParallelBondPhys_Brittle`` whose ``recordBreaks``
-    was set. Keys are those of ``COLUMNS``: ``pos``, ``normal`` (n x 3) and
+    *law* is a ``Law2_ScGeom_ParallelBondPhys_Brittle`` or a ``ParallelBondEngine``
+    whose ``recordBreaks`` was set, or their ``breaks`` record itself. Keys are those of ``COLUMNS``: ``pos``, ``normal`` (n x 3) and
     ``ids`` (n x 2) are 2-D; the others 1-D. Rows are sorted by iteration and
     particle ids, so that runs with several threads compare row by row.
     """
+    record = getattr(law, "breaks", law)
     rec = {}
-    for key, (attr, _unit) in COLUMNS.items():
-        values = getattr(law, attr)
+    for key in COLUMNS:
+        values = getattr(record, key)
         if key in ("pos", "normal"):
             rec[key] = np.array([tuple(v) for v in values], dtype=float).reshape(-1, 3)
         elif key == "ids":

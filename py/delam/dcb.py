@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from yade import O, utils
 
-from delam import lefm, packing, runner
+from delam import engines, lefm, packing, runner
 from delam.packing import Interface, Ply
 
 
@@ -46,6 +46,7 @@ class DCBParams:
     dt_safety: float = 0.6         # fraction of sqrt(m/k) (packing.stable_dt)
     interval: int = 500            # steps between samples
     track_energy: bool = False
+    fast_bonds: bool = True        # bonds in ParallelBondEngine (False: one interaction each, the law functor)
     tip_correction: bool = False   # scale the interface energies by the lattice's tip energy share
     vtk: str = ""                  # VTK file prefix ("" = no VTK output)
     vtk_interval: int = 20000
@@ -122,6 +123,8 @@ class DCB:
             for name, role in self.lam.roles.items():
                 if name.startswith(("primary", "softening")):
                     role.GIc, role.GIIc = role.GIc * self.eta, role.GIIc * self.eta
+        # all bonds in one loop over contiguous arrays (same physics as the law functor)
+        self.engine = engines.fast_bonds(self.lam.law) if p.fast_bonds else None
         O.trackEnergy = p.track_energy
         O.dt = packing.stable_dt(self.lam, p.dt_safety)
         self.gap0 = self._gap()
@@ -171,7 +174,7 @@ class DCB:
 
     def broken_counts(self):
         """Numbers of broken primary and softening bonds."""
-        roles = np.asarray(self.lam.law.breakRole, int)
+        roles = np.asarray(self.lam.law.breaks.role, int)
         return (int(np.count_nonzero(roles == packing.ROLE_IDS["primary"])),
                 int(np.count_nonzero(roles == packing.ROLE_IDS["softening"])))
 
@@ -186,16 +189,24 @@ class DCB:
         return utils.kineticEnergy()
 
     def _add_vtk(self):
+        from yade import export
         from yade.wrapper import PyRunner
         import builtins
-        from yade import export
-        vtk = export.VTKExporter(self.p.vtk)
-        builtins.delam_vtk = vtk
+        self._vtk, self._vtk_count = export.VTKExporter(self.p.vtk), 0
+        builtins.delam_test = self
+        O.engines = O.engines + [PyRunner(iterPeriod=self.p.vtk_interval, command="delam_test.write_vtk()")]
 
-        O.engines = O.engines + [PyRunner(iterPeriod=self.p.vtk_interval, command=(
-            "delam_vtk.exportSpheres(what=dict(arm='2 if b.groupMask & 4 else 1', dispZ='b.state.displ()[2]'));"
-            "delam_vtk.exportInteractions(what=dict(role='i.phys.role.id if i.phys.bonded else 0', "
-            "bonded='int(i.phys.bonded)', force='i.phys.normalForce.norm()'))"))]
+    def write_vtk(self):
+        """VTK files for ParaView: spheres (arm, z-displacement), the bonds (role id, intact or
+        not, normal force) and any crack-face contacts."""
+        from delam import vtk
+        self._vtk.exportSpheres(what=dict(arm="2 if b.groupMask & 4 else 1", dispZ="b.state.displ()[2]"))
+        if O.interactions.countReal():
+            self._vtk.exportInteractions(what=dict(role="i.phys.role.id if i.phys.bonded else 0",
+                                                   bonded="int(i.phys.bonded)", force="i.phys.normalForce.norm()"))
+        if self.engine is not None:
+            vtk.write_bonds(self.engine, f"{self.p.vtk}bonds.{self._vtk_count:05d}.vtk")
+        self._vtk_count += 1
 
     def _static_opening(self, skip=()):
         """Linear statics for a 1 mm load-point move: (displacements N x 6, load [N], energy [J])."""
@@ -211,22 +222,24 @@ class DCB:
         return sum(f[6 * i + 2] for i in self.upper) * self.scale
 
     def _interface_bonds(self, u):
-        """(interaction, failure index G_I/G_IC + G_II/G_IIC, stored energy [J]) of every intact
-        interface bond under the displacement field *u* (relative displacement at the contact point)."""
+        """(bond, failure index G_I/G_IC + G_II/G_IIC, stored energy [J]) of every intact interface
+        bond (``statics.Bond``) under the displacement field *u* (relative displacement at the
+        contact point)."""
+        from delam import statics
         out = []
-        for it in O.interactions:
-            role = it.phys.role
+        for bond in statics.intact_bonds():
+            role = bond.role
             if not role.name.startswith(("primary", "softening")):
                 continue
-            cp = np.array(it.geom.contactPoint)
-            du = (u[it.id2, :3] + np.cross(u[it.id2, 3:], cp - np.array(O.bodies[it.id2].state.pos))
-                  - u[it.id1, :3] - np.cross(u[it.id1, 3:], cp - np.array(O.bodies[it.id1].state.pos)))
-            n = np.array(it.geom.normal)
+            cp = bond.contact_point
+            du = (u[bond.id2, :3] + np.cross(u[bond.id2, 3:], cp - np.array(O.bodies[bond.id2].state.pos))
+                  - u[bond.id1, :3] - np.cross(u[bond.id1, 3:], cp - np.array(O.bodies[bond.id1].state.pos)))
+            n = bond.normal
             dn = du.dot(n)
             ds = np.linalg.norm(du - dn * n)
-            area = math.pi * (role.radiusMultiplier * min(it.geom.refR1, it.geom.refR2)) ** 2
+            area = math.pi * (role.radiusMultiplier * min(bond.r1, bond.r2)) ** 2
             g = role.kn * max(dn, 0) ** 2 / (2 * role.GIc) + role.ks * ds ** 2 / (2 * role.GIIc)
-            out.append((it, g, 0.5 * area * (role.kn * dn * dn + role.ks * ds * ds)))
+            out.append((bond, g, 0.5 * area * (role.kn * dn * dn + role.ks * ds * ds)))
         return out
 
     def static_first_break_load(self):

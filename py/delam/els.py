@@ -135,9 +135,9 @@ class FRMM(ELS):
 
     def mode_mixity(self):
         """Mean G_I / G_II recorded by the broken interface bonds (primary and softening)."""
-        roles = np.asarray(self.lam.law.breakRole, int)
+        roles = np.asarray(self.lam.law.breaks.role, int)
         sel = roles >= 4
-        gI, gII = np.asarray(self.lam.law.breakGI)[sel], np.asarray(self.lam.law.breakGII)[sel]
+        gI, gII = np.asarray(self.lam.law.breaks.GI)[sel], np.asarray(self.lam.law.breaks.GII)[sel]
         if not np.any(sel):
             return math.nan  # no interface bond broke
         return float(gI.sum() / gII.sum()) if gII.sum() > 0 else math.inf

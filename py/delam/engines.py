@@ -3,7 +3,7 @@
 from yade import O
 from yade.wrapper import (ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom6D,
                           InteractionLoop, Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
-                          Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator)
+                          Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator, ParallelBondEngine)
 
 
 def bond_engines(bond_role=None, moments=False, damping=0.0, record_breaks=False):
@@ -46,3 +46,31 @@ def check_engines(engines=None, roles=()):
                         not isinstance(f, Ig2_Sphere_Sphere_ScGeom6D):
                     raise ValueError(f"ParallelBondRole '{r.name}' has moments: the geometry functor must be "
                                      "Ig2_Sphere_Sphere_ScGeom6D, not Ig2_Sphere_Sphere_ScGeom")
+
+
+def fast_bonds(law=None, all=False):
+    """Move the scene's intact bonds into a ``ParallelBondEngine`` (one loop over contiguous
+    arrays, the same physics as the law functor) and return the engine.
+
+    The engine goes right after ``ForceResetter`` (it is reused if O.engines has one). It shares
+    the break record and ``recordBreaks`` of *law* (a ``Law2_ScGeom_ParallelBondPhys_Brittle``,
+    found in O.engines if None). Bonds a collider of the scene could see stay with the law
+    unless *all* (see ``ParallelBondEngine.adopt``). ``delam.statics`` sees bonds of both kinds.
+    """
+    if law is None:
+        laws = [f for e in O.engines if isinstance(e, InteractionLoop) for f in e.lawDispatcher.functors
+                if isinstance(f, Law2_ScGeom_ParallelBondPhys_Brittle)]
+        if not laws:
+            raise ValueError("law: O.engines has no Law2_ScGeom_ParallelBondPhys_Brittle")
+        law = laws[0]
+    engines = list(O.engines)
+    found = [e for e in engines if isinstance(e, ParallelBondEngine)]
+    if found:
+        engine = found[0]
+    else:
+        engine = ParallelBondEngine(label="parallelBonds")
+        at = next((k + 1 for k, e in enumerate(engines) if isinstance(e, ForceResetter)), 0)
+        O.engines = engines[:at] + [engine] + engines[at:]
+    engine.breaks, engine.recordBreaks = law.breaks, law.recordBreaks
+    engine.adopt(all)
+    return engine

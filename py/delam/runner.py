@@ -35,7 +35,7 @@ class Recorder:
         t = self.test
         a1, a2 = t.crack_lengths()
         n1, n2 = t.broken_counts()
-        energy = O.energy if O.trackEnergy else {}
+        energy = dict(O.energy.items()) if O.trackEnergy else {}
         kinetic = t.kinetic_energy() if O.trackEnergy else math.nan
         self.rows.append((t.displacement() * 1e3, t.load(), a1 * 1e3, a2 * 1e3, n1, n2, kinetic,
                           energy.get("bondElastic", math.nan) if O.trackEnergy else math.nan,

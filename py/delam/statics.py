@@ -1,18 +1,43 @@
 """Linear statics of the bonded lattice: the small-displacement limit of what the DEM converges to.
 
-Assembles the stiffness matrix of every intact ``ParallelBondPhys`` in the scene (6 DOFs per
-particle: displacement and rotation), with the same kinematics as
+Assembles the stiffness matrix of every intact bond in the scene, held as a ``ParallelBondPhys``
+interaction or by a ``ParallelBondEngine`` (6 DOFs per particle: displacement and rotation), with the same kinematics as
 ``Law2_ScGeom_ParallelBondPhys_Brittle``: normal and shear springs acting on the relative
 displacement at the contact point, and for roles with moments bending k_n I and twisting k_s J
 springs on the relative rotation. Solving it gives the static response of a quasi-static DEM
 run in seconds, so that the calibration can be checked on full-size specimens.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.linalg import spsolve
 from yade import O
+from yade.wrapper import ParallelBondEngine
+
+#: One intact bond: particle ids, ParallelBondRole, normal (1 to 2) and contact point [m] as
+#: numpy arrays, particle radii [m].
+Bond = namedtuple("Bond", "id1 id2 role normal contact_point r1 r2")
+
+
+def intact_bonds():
+    """Yield a ``Bond`` for every intact bond of the scene (interactions, then bond engines)."""
+    for i in O.interactions:
+        if getattr(i.phys, "bonded", False):
+            yield Bond(i.id1, i.id2, i.phys.role, np.array(i.geom.normal), np.array(i.geom.contactPoint),
+                       i.geom.refR1, i.geom.refR2)
+    for e in O.engines:
+        if not isinstance(e, ParallelBondEngine):
+            continue
+        roles = e.roles
+        for a, b, r, state, r1, r2 in zip(e.id1, e.id2, e.role, e.bonded, e.radius1, e.radius2):
+            if state != 1:
+                continue
+            p1, p2 = np.array(O.bodies[a].state.pos), np.array(O.bodies[b].state.pos)
+            dist = np.linalg.norm(p2 - p1)
+            n = (p2 - p1) / dist
+            yield Bond(a, b, roles[r], n, p1 + (r1 - 0.5 * (r1 + r2 - dist)) * n, r1, r2)
 
 
 def _skew(v):
@@ -25,15 +50,13 @@ def stiffness_matrix(skip=()):
     rows, cols, vals = [], [], []
     eye = np.eye(3)
     skip = {tuple(sorted(pair)) for pair in skip}
-    for i in O.interactions:
-        phys = i.phys
-        if not getattr(phys, "bonded", False) or (skip and tuple(sorted((i.id1, i.id2))) in skip):
+    for bond in intact_bonds():
+        if skip and tuple(sorted((bond.id1, bond.id2))) in skip:
             continue
-        role = phys.role
-        p1, p2 = np.array(O.bodies[i.id1].state.pos), np.array(O.bodies[i.id2].state.pos)
-        n = np.array(i.geom.normal)
-        cp = np.array(i.geom.contactPoint)
-        rb = role.radiusMultiplier * min(i.geom.refR1, i.geom.refR2)
+        role = bond.role
+        p1, p2 = np.array(O.bodies[bond.id1].state.pos), np.array(O.bodies[bond.id2].state.pos)
+        n, cp = bond.normal, bond.contact_point
+        rb = role.radiusMultiplier * min(bond.r1, bond.r2)
         area = math.pi * rb * rb
         nn = np.outer(n, n)
         spring = role.kn * area * nn + role.ks * area * (eye - nn)
@@ -45,7 +68,7 @@ def stiffness_matrix(skip=()):
             rot = role.kn * inertia * (eye - nn) + role.ks * 2 * inertia * nn
             br = np.hstack([np.zeros((3, 3)), -eye, np.zeros((3, 3)), eye])
             k += br.T @ rot @ br
-        dofs = np.r_[6 * i.id1:6 * i.id1 + 6, 6 * i.id2:6 * i.id2 + 6]
+        dofs = np.r_[6 * bond.id1:6 * bond.id1 + 6, 6 * bond.id2:6 * bond.id2 + 6]
         rows.append(np.repeat(dofs, 12))
         cols.append(np.tile(dofs, 12))
         vals.append(k.ravel())

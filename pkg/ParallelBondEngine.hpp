@@ -1,0 +1,90 @@
+// All parallel bonds of a scene in one loop over contiguous arrays: the fast path beside the law functor.
+#pragma once
+
+#include "ParallelBondBreakRecord.hpp"
+#include "ParallelBondRole.hpp"
+#include <core/GlobalEngine.hpp>
+
+namespace yade {
+
+class ParallelBondEngine : public GlobalEngine {
+	// Particle state gathered once per step, so that the bond loop reads contiguous memory.
+	struct Particle {
+		Vector3r    pos, vel, angVel;
+		Quaternionr ori;
+	};
+	// Contact kinematics of one bond, as ScGeom computes them.
+	struct Kinematics {
+		Vector3r normal, contactPoint, shearIncrement, orthonormalAxis, twistAxis;
+		Real     penetration;
+	};
+	// Energy terms of one step [J].
+	struct Energies {
+		Real elastic = 0, fracture = 0, contactElastic = 0, friction = 0;
+	};
+	std::vector<Particle> particles;
+	std::vector<Vector3r> threadForce, threadTorque; // [thread * bodies + id]
+	bool                  needOrientations = false;
+	long                  removed          = 0;
+
+	void       gather(size_t nBodies);
+	void       scatter(size_t nBodies, int nThreads);
+	Kinematics kinematics(size_t b, Real dt) const;
+	void       bond(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque);
+	void       crackFace(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque);
+	Vector3r   relativeRotation(size_t b, const Vector3r& normal, Real& twist) const;
+	void       breakBond(size_t b, const Kinematics& k, const ParallelBondRole::Release& g, Real energy);
+	void       applyForce(size_t b, const Kinematics& k, const Vector3r& force1, Vector3r* force, Vector3r* torque) const;
+	void       compact();
+
+public:
+	void               action() override;
+	long               adopt(bool all);
+	long               size() const { return long(id1.size()) - removed; }
+	long               countIntact() const;
+	boost::python::list pyRoles() const;
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ParallelBondEngine,GlobalEngine,
+		"The parallel bonds of a scene computed in one loop over contiguous arrays, instead of one :yref:`Interaction` each in the :yref:`InteractionLoop`. "
+		"The physics is that of :yref:`Law2_ScGeom_ParallelBondPhys_Brittle` with :yref:`Ig2_Sphere_Sphere_ScGeom6D` (``avoidGranularRatcheting=False``), to rounding: "
+		"the same kinematics, forces, moments, failure criterion (Eq. 10), crack-face contact after a break, break record and energy terms; the shared parameters stay in the :yref:`ParallelBondRole` objects.\n\n"
+		"Put it after :yref:`ForceResetter` and call :yref:`adopt<ParallelBondEngine.adopt>` once the bonds exist (e.g. made by ``LatticeBuilder``): the intact bonds move from :yref:`O.interactions<Omega.interactions>` into the engine. "
+		"Bonds between particles a collider could bring into contact (both :yref:`bounded<Body.bounded>`, with compatible :yref:`groupMask<Body.groupMask>`) stay in the interaction container unless ``all=True``, so that a collider in the scene does not create a second interaction beside a bond. "
+		"Particle rotations are read only where a role has :yref:`moments<ParallelBondRole.moments>`. A broken bond is a frictional contact while its particles touch and is dropped afterwards; periodic scenes are not supported.",
+		((bool,recordBreaks,false,,"Record every break in :yref:`breaks<ParallelBondEngine.breaks>`; nothing is recorded otherwise."))
+		((shared_ptr<ParallelBondBreakRecord>,breaks,new ParallelBondBreakRecord,,"The break record (may be shared with the law functor)."))
+		((std::vector<shared_ptr<ParallelBondRole>>,roleTable,,Attr::hidden,"Roles of the held bonds (``roles`` in Python)."))
+		((std::vector<int>,id1,,Attr::readonly,"First particle of each bond [-]."))
+		((std::vector<int>,id2,,Attr::readonly,"Second particle of each bond [-]."))
+		((std::vector<int>,role,,Attr::readonly,"Index of each bond's role in ``roles`` [-]."))
+		((std::vector<int>,bonded,,Attr::readonly,"State of each bond: 1 intact, 0 broken (crack-face contact), -1 dropped (removed at the next compaction) [-]."))
+		((std::vector<Real>,radius1,,Attr::readonly,"Radius of particle 1 [m]."))
+		((std::vector<Real>,radius2,,Attr::readonly,"Radius of particle 2 [m]."))
+		((std::vector<Real>,initialPenetration,,Attr::readonly,"Penetration depth when the bond was made [m]; the opening is measured from it."))
+		((std::vector<Vector3r>,normal,,Attr::readonly,"Bond normal from particle 1 to 2 [-]."))
+		((std::vector<Real>,normalForce,,Attr::readonly,"Normal force of the bond, tension positive [N] (for a crack-face contact, minus the repulsion)."))
+		((std::vector<Vector3r>,shearForce,,Attr::readonly,"Shear force of the bond as sustained by particle 2, YADE's sign [N]."))
+		((std::vector<Vector3r>,bendingMoment,,Attr::readonly,"Bending moment as sustained by particle 2 [N·m] (zero for roles without moments)."))
+		((std::vector<Real>,twistingMoment,,Attr::readonly,"Twisting moment about the normal [N·m] (zero for roles without moments)."))
+		((std::vector<Quaternionr>,orientation1,,Attr::hidden,"Orientation of particle 1 when the bond was made (for the relative rotation)."))
+		((std::vector<Quaternionr>,orientation2,,Attr::hidden,"Orientation of particle 2 when the bond was made (for the relative rotation)."))
+		((std::vector<Vector3r>,contact,,Attr::readonly,"Crack-face contact of each bond after it breaks: normal stiffness [N/m], shear stiffness [N/m], friction coefficient [-]."))
+		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
+		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))
+		((int,contactIx,-1,(Attr::hidden|Attr::noSave),"Index of ``contactElastic`` in :yref:`O.energy<Omega.energy>`."))
+		((int,frictionIx,-1,(Attr::hidden|Attr::noSave),"Index of ``contactFriction`` in :yref:`O.energy<Omega.energy>`."))
+		,
+		/* ctor */,
+		/* py */
+		.def("adopt",&ParallelBondEngine::adopt,(boost::python::arg("all")=false),
+			"Move the intact parallel bonds of :yref:`O.interactions<Omega.interactions>` into the engine (see the class description for the ones left there unless *all*); return how many were moved. Bonds already held are kept.")
+		.def("__len__",&ParallelBondEngine::size,"Number of bonds and crack-face contacts held.")
+		.def("countIntact",&ParallelBondEngine::countIntact,"Number of intact bonds held.")
+		.add_property("roles",&ParallelBondEngine::pyRoles,"The :yref:`ParallelBondRole` objects of the held bonds (``role`` indexes them).")
+	);
+	// clang-format on
+	DECLARE_LOGGER;
+};
+REGISTER_SERIALIZABLE(ParallelBondEngine);
+
+} // namespace yade
