@@ -19,6 +19,9 @@ namespace yade {
 YADE_PLUGIN((ParallelBondEngine));
 CREATE_LOGGER(ParallelBondEngine);
 
+// The per-bond functions are small and called once per bond and step: keep them in the loop's body.
+#define YADE_BOND_INLINE [[gnu::always_inline]] inline
+
 namespace {
 	int threadNum()
 	{
@@ -73,80 +76,98 @@ void ParallelBondEngine::scatter(size_t nBodies, int nThreads)
 	}
 }
 
-// Normal, penetration, contact point and shear increment as Ig2_Sphere_Sphere_ScGeom (avoidGranularRatcheting=False).
-ParallelBondEngine::Kinematics ParallelBondEngine::kinematics(size_t b, Real dt) const
+// Normal, penetration and shear increment as Ig2_Sphere_Sphere_ScGeom (avoidGranularRatcheting=False). The contact
+// point lies on the normal, arm1 from centre 1 and arm2 from centre 2, so that every omega x arm is a multiple of omega x n.
+YADE_BOND_INLINE ParallelBondEngine::Kinematics ParallelBondEngine::kinematics(size_t b, Real dt) const
 {
 	const Particle& p1 = particles[id1[b]];
 	const Particle& p2 = particles[id2[b]];
 	Kinematics      k;
 	const Vector3r  d    = p2.pos - p1.pos;
 	const Real      dist = d.norm();
-	k.normal             = d / dist;
+	k.normal             = d * (1 / dist);
 	k.penetration        = radius1[b] + radius2[b] - dist;
-	k.contactPoint       = p1.pos + (radius1[b] - 0.5 * k.penetration) * k.normal;
+	k.arm1               = radius1[b] - 0.5 * k.penetration;
+	k.arm2               = radius2[b] - 0.5 * k.penetration;
 	// rotation of the contact frame since the last step, to carry the shear force along
-	k.orthonormalAxis        = normal[b].cross(k.normal);
-	k.twistAxis              = (dt * 0.5 * normal[b].dot(p1.angVel + p2.angVel)) * normal[b];
-	const Vector3r relative  = (p2.vel + p2.angVel.cross(k.contactPoint - p2.pos)) - (p1.vel + p1.angVel.cross(k.contactPoint - p1.pos));
-	k.shearIncrement         = (relative - k.normal.dot(relative) * k.normal) * dt;
+	k.orthonormalAxis       = normal[b].cross(k.normal);
+	k.twistAxis             = (dt * 0.5 * normal[b].dot(p1.angVel + p2.angVel)) * normal[b];
+	const Vector3r relative = (p2.vel - p1.vel) - (k.arm2 * p2.angVel + k.arm1 * p1.angVel).cross(k.normal);
+	k.shearIncrement        = (relative - k.normal.dot(relative) * k.normal) * dt;
 	return k;
 }
 
-// Relative rotation of the two particles since bonding, split into bending (vector) and twist, as ScGeom6D.
+// Rotation of particle 1 relative to particle 2 since bonding, split into bending (vector) and twist, as ScGeom6D.
 Vector3r ParallelBondEngine::relativeRotation(size_t b, const Vector3r& n, Real& twist) const
 {
-	const Particle& p1 = particles[id1[b]];
-	const Particle& p2 = particles[id2[b]];
-	Quaternionr     delta((p1.ori * orientation1[b].conjugate()) * (orientation2[b] * p2.ori.conjugate()));
-	delta.normalize();
-	AngleAxisr aa(delta);
-	if (math::isnan(aa.angle())) aa.angle() = 0; // Eigen gives NaN near the identity
-	if (aa.angle() > Mathr::PI) aa.angle() -= Mathr::TWO_PI;
-	twist = aa.angle() * aa.axis().dot(n);
-	return aa.angle() * aa.axis() - twist * n;
+	Quaternionr delta(particles[id1[b]].ori * rotation0[b] * particles[id2[b]].ori.conjugate());
+	if (delta.w() < 0) delta.coeffs() *= -1; // the same rotation, with angle in [0, pi]
+	const Vector3r v = delta.vec();
+	const Real     s2 = v.squaredNorm();
+	Vector3r       theta;
+	if (s2 < 1e-6) theta = 2 * (1 + s2 * (1. / 6 + s2 * (3. / 40))) * v; // 2 asin(s)/s, series to s^4: error below s^6 = 1e-18
+	else {
+		const Real s = math::sqrt(s2);
+		theta        = (2 * math::atan2(s, delta.w()) / s) * v;
+	}
+	twist = theta.dot(n);
+	return theta - twist * n;
 }
 
-void ParallelBondEngine::applyForce(size_t b, const Kinematics& k, const Vector3r& f1, Vector3r* force, Vector3r* torque) const
+YADE_BOND_INLINE void ParallelBondEngine::applyForce(size_t b, const Kinematics& k, const Vector3r& f1, Vector3r* force, Vector3r* torque) const
 {
-	const int i = id1[b], j = id2[b];
+	const int      i = id1[b], j = id2[b];
+	const Vector3r c = k.normal.cross(f1); // (contact point - centre) x f1 = arm n x f1
 	force[i] += f1;
 	force[j] -= f1;
-	torque[i] += (k.contactPoint - particles[i].pos).cross(f1);
-	torque[j] -= (k.contactPoint - particles[j].pos).cross(f1);
+	torque[i] += k.arm1 * c;
+	torque[j] += k.arm2 * c;
 }
 
-// An intact bond: elastic forces and moments (Eqs. 4-7), then the failure check (Eq. 10).
-void ParallelBondEngine::bond(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque)
+// An intact bond: elastic forces and moments (Eqs. 4-7), then the failure check (Eq. 10) with the tractions of Eqs. 8-9.
+YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque)
 {
-	const ParallelBondRole& r = *roleTable[role[b]];
-	const auto              s = r.section(radius1[b], radius2[b]);
-	normalForce[b]            = r.kn * s.area * (initialPenetration[b] - k.penetration);
-	Vector3r& fs              = shearForce[b];
+	const RoleConstants& c    = constants[role[b]];
+	const Real           rb   = c.radiusMultiplier * math::min(radius1[b], radius2[b]);
+	const Real           area = Mathr::PI * rb * rb;
+	const Real           fn   = c.kn * area * (initialPenetration[b] - k.penetration);
+	Vector3r&            fs   = shearForce[b];
 	fs -= fs.cross(k.orthonormalAxis);
 	fs -= fs.cross(k.twistAxis);
-	fs -= (r.ks * s.area) * k.shearIncrement;
-	if (r.moments) {
-		Real twist;
-		bendingMoment[b]  = (r.kn * s.inertia) * relativeRotation(b, k.normal, twist);
-		twistingMoment[b] = r.ks * s.polar * twist;
-	}
-	const Real fn = normalForce[b];
-	const Real fs2 = fs.squaredNorm(), mb2 = bendingMoment[b].squaredNorm(), mt2 = twistingMoment[b] * twistingMoment[b];
-	if (r.breakable) {
-		const auto g = r.release(fn, math::sqrt(fs2), math::sqrt(mb2), math::abs(twistingMoment[b]), s);
-		if (r.fails(g)) {
-			const Real released = r.storedEnergy(fn * fn, fs2, mb2, mt2, s);
+	fs -= (c.ks * area) * k.shearIncrement;
+	const Real fs2 = fs.squaredNorm();
+	Vector3r   bending = Vector3r::Zero();
+	Real       twist   = 0;
+	if (c.moments) bending = relativeRotation(b, k.normal, twist);
+	if (c.breakable) {
+		Real sigma = math::max(fn, Real(0)) / area, tau2;
+		if (c.moments) { // sigma = F_n/A + beta |M_b| R_b / I, tau = |F_s|/A + beta |M_t| R_b / J
+			sigma = math::max(fn / area + c.momentFactor * c.kn * bending.norm() * rb, Real(0));
+			tau2  = math::pow(math::sqrt(fs2) / area + c.momentFactor * c.ks * math::abs(twist) * rb, 2);
+		} else
+			tau2 = fs2 / (area * area);
+		if (sigma * sigma * c.cI + tau2 * c.cII >= 1) {
+			const ParallelBondRole& r = *roleTable[role[b]];
+			const auto              s = r.section(radius1[b], radius2[b]);
+			const Real mb = r.kn * s.inertia * bending.norm(), mt = r.ks * s.polar * math::abs(twist);
+			const Real released = r.storedEnergy(fn * fn, fs2, mb * mb, mt * mt, s);
 			e.fracture += released;
-			breakBond(b, k, g, released);
+			breakBond(b, k, r.release(fn, math::sqrt(fs2), mb, mt, s), released);
 			return;
 		}
 	}
-	if (scene->trackEnergy) e.elastic += r.storedEnergy(fn * fn, fs2, mb2, mt2, s);
 	applyForce(b, k, fn * k.normal - fs, force, torque);
-	if (r.moments) {
-		const Vector3r moment = bendingMoment[b] + twistingMoment[b] * k.normal;
+	if (c.moments) {
+		const Real     inertia = 0.25 * area * rb * rb;
+		const Vector3r moment  = (c.kn * inertia) * bending + (c.ks * 2 * inertia * twist) * k.normal;
 		torque[id1[b]] -= moment;
 		torque[id2[b]] += moment;
+	}
+	if (scene->trackEnergy) {
+		const ParallelBondRole& r  = *roleTable[role[b]];
+		const auto              s  = r.section(radius1[b], radius2[b]);
+		const Real              mb = r.kn * s.inertia * bending.norm(), mt = r.ks * s.polar * twist;
+		e.elastic += r.storedEnergy(fn * fn, fs2, mb * mb, mt * mt, s);
 	}
 }
 
@@ -154,11 +175,9 @@ void ParallelBondEngine::breakBond(size_t b, const Kinematics& k, const Parallel
 {
 	if (recordBreaks) {
 #pragma omp critical(ParallelBondBreakRecord)
-		breaks->add(scene->iter, scene->time, k.contactPoint, k.normal, id1[b], id2[b], roleTable[role[b]]->id, g.GI, g.GII, energy);
+		breaks->add(scene->iter, scene->time, particles[id1[b]].pos + k.arm1 * k.normal, k.normal, id1[b], id2[b], roleTable[role[b]]->id, g.GI, g.GII, energy);
 	}
-	normalForce[b]    = 0;
-	shearForce[b]     = bendingMoment[b] = Vector3r::Zero();
-	twistingMoment[b] = 0;
+	shearForce[b] = Vector3r::Zero();
 	// particles pressed together go on as a crack-face contact from the next step
 	bonded[b] = (k.penetration > 0) ? 0 : -1;
 }
@@ -167,9 +186,8 @@ void ParallelBondEngine::breakBond(size_t b, const Kinematics& k, const Parallel
 void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque)
 {
 	if (k.penetration <= 0) {
-		bonded[b]      = -1;
-		normalForce[b] = 0;
-		shearForce[b]  = Vector3r::Zero();
+		bonded[b]     = -1;
+		shearForce[b] = Vector3r::Zero();
 		return;
 	}
 	const Real kn = contact[b][0], ks = contact[b][1];
@@ -180,8 +198,19 @@ void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, V
 	fs -= ks * k.shearIncrement;
 	e.friction += ParallelBondPhys::coulombSlip(fn, contact[b][2], ks, fs);
 	if (scene->trackEnergy) e.contactElastic += 0.5 * fn * fn / kn + ((ks > 0) ? 0.5 * fs.squaredNorm() / ks : Real(0));
-	normalForce[b] = -fn;
 	applyForce(b, k, -fn * k.normal - fs, force, torque);
+}
+
+void ParallelBondEngine::makeConstants()
+{
+	constants.resize(roleTable.size());
+	needOrientations = false;
+	for (size_t r = 0; r < roleTable.size(); r++) {
+		const ParallelBondRole& role = *roleTable[r];
+		constants[r] = { role.kn,       role.ks,        role.radiusMultiplier, role.momentFactor, 1 / (2 * role.kn * role.GIc),
+                                 (role.ks > 0) ? 1 / (2 * role.ks * role.GIIc) : Real(0), role.moments, role.breakable };
+		needOrientations = needOrientations or role.moments;
+	}
 }
 
 void ParallelBondEngine::action()
@@ -193,9 +222,7 @@ void ParallelBondEngine::action()
 		threadForce.assign(nBodies * nThreads, Vector3r::Zero());
 		threadTorque.assign(nBodies * nThreads, Vector3r::Zero());
 	}
-	needOrientations = false;
-	for (const auto& r : roleTable)
-		needOrientations = needOrientations or r->moments;
+	makeConstants();
 	gather(nBodies);
 	const Real dt = scene->dt;
 	Real       elastic = 0, fracture = 0, contactElastic = 0, friction = 0;
@@ -241,23 +268,18 @@ void ParallelBondEngine::compact()
 		radius2[out]            = radius2[b];
 		initialPenetration[out] = initialPenetration[b];
 		normal[out]             = normal[b];
-		normalForce[out]        = normalForce[b];
 		shearForce[out]         = shearForce[b];
-		bendingMoment[out]      = bendingMoment[b];
-		twistingMoment[out]     = twistingMoment[b];
-		orientation1[out]       = orientation1[b];
-		orientation2[out]       = orientation2[b];
+		rotation0[out]          = rotation0[b];
 		contact[out]            = contact[b];
 		out++;
 	}
 	for (auto* v : { &id1, &id2, &role, &bonded })
 		v->resize(out);
-	for (auto* v : { &radius1, &radius2, &initialPenetration, &normalForce, &twistingMoment })
+	for (auto* v : { &radius1, &radius2, &initialPenetration })
 		v->resize(out);
-	for (auto* v : { &normal, &shearForce, &bendingMoment, &contact })
+	for (auto* v : { &normal, &shearForce, &contact })
 		v->resize(out);
-	orientation1.resize(out);
-	orientation2.resize(out);
+	rotation0.resize(out);
 	removed = 0;
 }
 
@@ -307,12 +329,10 @@ long ParallelBondEngine::adopt(bool all)
 		radius2.push_back(geom.radius2);
 		initialPenetration.push_back(phys.initialPenetration);
 		normal.push_back(geom.normal);
-		normalForce.push_back(-phys.normalForce.dot(geom.normal));
 		shearForce.push_back(phys.shearForce);
-		bendingMoment.push_back(phys.bendingMoment);
-		twistingMoment.push_back(phys.twistingMoment.dot(geom.normal));
-		orientation1.push_back(geom6 ? geom6->initialOrientation1 : Body::byId(t.I->getId1(), scene)->state->ori);
-		orientation2.push_back(geom6 ? geom6->initialOrientation2 : Body::byId(t.I->getId2(), scene)->state->ori);
+		const Quaternionr& q1 = geom6 ? geom6->initialOrientation1 : Body::byId(t.I->getId1(), scene)->state->ori;
+		const Quaternionr& q2 = geom6 ? geom6->initialOrientation2 : Body::byId(t.I->getId2(), scene)->state->ori;
+		rotation0.push_back(q1.conjugate() * q2);
 		contact.push_back(Vector3r(phys.contactKn, phys.contactKs, phys.tangensOfFrictionAngle));
 	}
 	for (const auto& t : taken)

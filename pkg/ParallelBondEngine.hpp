@@ -13,16 +13,22 @@ class ParallelBondEngine : public GlobalEngine {
 		Vector3r    pos, vel, angVel;
 		Quaternionr ori;
 	};
-	// Contact kinematics of one bond, as ScGeom computes them.
+	// Contact kinematics of one bond, as ScGeom computes them; arm1, arm2: distances from the centres to the contact point.
 	struct Kinematics {
-		Vector3r normal, contactPoint, shearIncrement, orthonormalAxis, twistAxis;
-		Real     penetration;
+		Vector3r normal, shearIncrement, orthonormalAxis, twistAxis;
+		Real     penetration, arm1, arm2;
+	};
+	// A role's parameters in the form the loop uses them, made once per step.
+	struct RoleConstants {
+		Real kn, ks, radiusMultiplier, momentFactor, cI, cII; // cI = 1/(2 k_n G_Ic), cII = 1/(2 k_s G_IIc) [1/Pa²]
+		bool moments, breakable;
 	};
 	// Energy terms of one step [J].
 	struct Energies {
 		Real elastic = 0, fracture = 0, contactElastic = 0, friction = 0;
 	};
-	std::vector<Particle> particles;
+	std::vector<Particle>      particles;
+	std::vector<RoleConstants> constants;
 	std::vector<Vector3r> threadForce, threadTorque; // [thread * bodies + id]
 	bool                  needOrientations = false;
 	long                  removed          = 0;
@@ -35,6 +41,7 @@ class ParallelBondEngine : public GlobalEngine {
 	Vector3r   relativeRotation(size_t b, const Vector3r& normal, Real& twist) const;
 	void       breakBond(size_t b, const Kinematics& k, const ParallelBondRole::Release& g, Real energy);
 	void       applyForce(size_t b, const Kinematics& k, const Vector3r& force1, Vector3r* force, Vector3r* torque) const;
+	void       makeConstants();
 	void       compact();
 
 public:
@@ -62,12 +69,8 @@ public:
 		((std::vector<Real>,radius2,,Attr::readonly,"Radius of particle 2 [m]."))
 		((std::vector<Real>,initialPenetration,,Attr::readonly,"Penetration depth when the bond was made [m]; the opening is measured from it."))
 		((std::vector<Vector3r>,normal,,Attr::readonly,"Bond normal from particle 1 to 2 [-]."))
-		((std::vector<Real>,normalForce,,Attr::readonly,"Normal force of the bond, tension positive [N] (for a crack-face contact, minus the repulsion)."))
 		((std::vector<Vector3r>,shearForce,,Attr::readonly,"Shear force of the bond as sustained by particle 2, YADE's sign [N]."))
-		((std::vector<Vector3r>,bendingMoment,,Attr::readonly,"Bending moment as sustained by particle 2 [N·m] (zero for roles without moments)."))
-		((std::vector<Real>,twistingMoment,,Attr::readonly,"Twisting moment about the normal [N·m] (zero for roles without moments)."))
-		((std::vector<Quaternionr>,orientation1,,Attr::hidden,"Orientation of particle 1 when the bond was made (for the relative rotation)."))
-		((std::vector<Quaternionr>,orientation2,,Attr::hidden,"Orientation of particle 2 when the bond was made (for the relative rotation)."))
+		((std::vector<Quaternionr>,rotation0,,Attr::hidden,"Relative orientation of the particles when the bond was made, $q_1^{0*}q_2^0$ (for roles with moments)."))
 		((std::vector<Vector3r>,contact,,Attr::readonly,"Crack-face contact of each bond after it breaks: normal stiffness [N/m], shear stiffness [N/m], friction coefficient [-]."))
 		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
 		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))

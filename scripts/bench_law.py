@@ -1,109 +1,140 @@
-"""Cost of the parallel-bond law per bond per step, beside YADE's CohesionMoment, in one run.
+"""Cost of a bond per step on the paper's full DCB lattice, beside YADE's CohesionMoment, in one run.
 
-    scripts/yade-env yade -n -x scripts/bench_law.py [nx ny nz steps threads]
+    scripts/yade-env yade -n -x scripts/bench_law.py [steps]
 
-Builds the same simple-cubic bonded block for each law (bonds between face
-neighbours only, no collider, bottom face fixed, top face pulled slowly so that
-every bond is loaded and none breaks), times a number of steps and prints a
-markdown table of ns per bond per step. Writes bench_law.csv and bench_law.png
-in the working directory.
+Builds the paper's DCB (L = 180 mm, width 10 mm, 3 representative layers per arm, seven-bond
+interface: 41,958 particles) with ``delam.packing`` and times, on that identical set of
+particles and bonds, with no collider and the load points opening at 0.1 m/s:
+
+1. ``Law2_ScGeom6D_CohFrictPhys_CohesionMoment`` (YADE's cohesive law with moments, CohFrictMat),
+2. ``Law2_ScGeom_ParallelBondPhys_Brittle`` in the InteractionLoop (one interaction per bond),
+3. ``ParallelBondEngine`` (all bonds in one loop over contiguous arrays).
+
+Each is run with 1 and with 2 OpenMP threads (a child yade per thread count). Prints a markdown
+table of the whole step's cost per bond (ns), the ratio to CohesionMoment and the 2-thread
+efficiency, and the engine's time split (``yade.timing``); writes bench_law.csv and
+bench_law.png in the working directory.
 """
+import json
+import os
+import subprocess
 import sys
 import time
 
-import matplotlib
 import numpy as np
 from yade import O, utils
-from yade.wrapper import (CohFrictMat, ForceResetter, Ig2_Sphere_Sphere_ScGeom,
-                          Ig2_Sphere_Sphere_ScGeom6D, InteractionLoop,
-                          Ip2_CohFrictMat_CohFrictMat_CohFrictPhys,
-                          Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
-                          Law2_ScGeom6D_CohFrictPhys_CohesionMoment,
-                          Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator, ParallelBondMat,
-                          ParallelBondRole)
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-args = [int(a) for a in sys.argv[1:]]
-NX, NY, NZ, STEPS = (args + [40, 20, 14, 300][len(args):])[:4]
-R = 0.27e-3
+STEPS = int(sys.argv[1]) if len(sys.argv) > 1 else 200
+VARIANTS = ("CohesionMoment", "law functor", "ParallelBondEngine")
 
 
-def lattice_pairs():
-    idx = np.arange(NX * NY * NZ).reshape(NX, NY, NZ)
-    pairs = [np.stack([idx[:-1].ravel(), idx[1:].ravel()], 1),
-             np.stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()], 1),
-             np.stack([idx[:, :, :-1].ravel(), idx[:, :, 1:].ravel()], 1)]
-    return np.concatenate(pairs)
+def dcb_lattice():
+    """The paper's DCB; returns (test, bond pairs)."""
+    from delam import dcb
+    test = dcb.DCB(dcb.params("paper", fast_bonds=False))
+    pairs = np.array([(i.id1, i.id2) for i in O.interactions], int)
+    return test, pairs
 
 
-def build(material, ig2, ip2, law):
+def cohesion_moment(test, pairs):
+    """The same particles and bonds with CohFrictMat and CohesionMoment."""
+    from yade.wrapper import (CohFrictMat, ForceResetter, Ig2_Sphere_Sphere_ScGeom6D, InteractionLoop,
+                              Ip2_CohFrictMat_CohFrictMat_CohFrictPhys,
+                              Law2_ScGeom6D_CohFrictPhys_CohesionMoment, NewtonIntegrator)
+    state = [(tuple(b.state.pos), b.shape.radius, b.state.blockedDOFs, tuple(b.state.vel)) for b in O.bodies]
+    dt = O.dt
     O.reset()
-    mat = O.materials.append(material)
-    g = np.stack(np.meshgrid(np.arange(NX), np.arange(NY), np.arange(NZ), indexing="ij"), -1).reshape(-1, 3)
-    O.bodies.append([utils.sphere(tuple(2 * R * p), R, material=mat) for p in g])
-    O.engines = [ForceResetter(), InteractionLoop([ig2], [ip2], [law]), NewtonIntegrator(damping=0.2)]
-    for i, j in lattice_pairs():
-        utils.createInteraction(int(i), int(j))
-    for b in O.bodies:
-        z = round(b.state.pos[2] / (2 * R))
-        if z == 0:
-            b.state.blockedDOFs = "xyzXYZ"
-        elif z == NZ - 1:
-            b.state.blockedDOFs = "xyzXYZ"
-            b.state.vel = (0, 0, 1e-3)
-    O.dt = 2e-9
-    return O.interactions.countReal()
-
-
-def ours(moments):
-    role = ParallelBondRole(kn=1.2e15, ks=0.5e15, GIc=float("inf"), GIIc=float("inf"),
-                            breakable=False, moments=moments)
-    ig2 = (Ig2_Sphere_Sphere_ScGeom6D if moments else Ig2_Sphere_Sphere_ScGeom)(avoidGranularRatcheting=False)
-    ip2 = Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys(bondRole=role)
-    n = build(ParallelBondMat(young=130e9, poisson=0.3, density=1550), ig2, ip2,
-              Law2_ScGeom_ParallelBondPhys_Brittle())
-    ip2.bondRole = None
-    return n
-
-
-def cohesion_moment():
-    mat = CohFrictMat(young=130e9, poisson=0.3, density=1550, normalCohesion=1e12, shearCohesion=1e12,
-                      momentRotationLaw=True, isCohesive=True)
+    mat = O.materials.append(CohFrictMat(young=130e9, poisson=0.3, density=1550, normalCohesion=1e12,
+                                         shearCohesion=1e12, momentRotationLaw=True, isCohesive=True))
+    O.bodies.append([utils.sphere(pos, r, material=mat) for pos, r, _, _ in state])
+    for b, (_, _, blocked, vel) in zip(O.bodies, state):
+        b.state.blockedDOFs, b.state.vel = blocked, vel
     ip2 = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionOnNewContacts=True)
-    n = build(mat, Ig2_Sphere_Sphere_ScGeom6D(), ip2, Law2_ScGeom6D_CohFrictPhys_CohesionMoment())
+    O.engines = [ForceResetter(),
+                 InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D()], [ip2], [Law2_ScGeom6D_CohFrictPhys_CohesionMoment()]),
+                 NewtonIntegrator(damping=0.0)]
+    for i, j in pairs:
+        utils.createInteraction(int(i), int(j))
     ip2.setCohesionOnNewContacts = False
-    return n
+    O.dt = dt
 
 
-def timed(n_bonds):
+def timed():
     O.run(20, True)  # warm-up: first-step allocations
     t0 = time.perf_counter()
     O.run(STEPS, True)
-    wall = time.perf_counter() - t0
-    return wall / STEPS / n_bonds * 1e9, wall / STEPS
+    return (time.perf_counter() - t0) / STEPS
 
 
-rows = []
-for name, setup in [("Law2_ScGeom6D_CohFrictPhys_CohesionMoment (moments)", cohesion_moment),
-                    ("Law2_ScGeom_ParallelBondPhys_Brittle, moments", lambda: ours(True)),
-                    ("Law2_ScGeom_ParallelBondPhys_Brittle, no moments", lambda: ours(False))]:
-    n = setup()
-    ns, per_step = timed(n)
-    rows.append((name, O.bodies.__len__(), n, per_step, ns))
+def engine_split():
+    """Share of the step [%] per engine, from yade.timing."""
+    O.timingEnabled = True
+    for e in O.engines:
+        e.execTime = 0
+    O.run(STEPS // 2 or 1, True)
+    total = sum(e.execTime for e in O.engines) or 1
+    O.timingEnabled = False
+    return {type(e).__name__: 100.0 * e.execTime / total for e in O.engines}
 
-ref = rows[0][4]
-print(f"\n{NX}x{NY}x{NZ} simple-cubic block, {STEPS} steps, OpenMP threads: {O.numThreads}\n")
-print("| law | particles | bonds | s/step | ns/bond/step | vs CohesionMoment |")
-print("|---|---|---|---|---|---|")
-for name, nb, n, per_step, ns in rows:
-    print(f"| {name} | {nb} | {n} | {per_step:.4f} | {ns:.0f} | {ns / ref:.2f} |")
-np.savetxt("bench_law.csv", np.array([[r[1], r[2], r[3], r[4]] for r in rows]), delimiter=",",
-           header="particles,bonds,s_per_step,ns_per_bond_step  (rows: " + "; ".join(r[0] for r in rows) + ")")
-fig, ax = plt.subplots(figsize=(7, 3))
-ax.barh([r[0] for r in rows], [r[4] for r in rows])
-ax.set_xlabel("time per bond per step (ns)")
-ax.set_title(f"Bond law cost, {rows[0][2]} bonds, {O.numThreads} thread(s)")
-fig.tight_layout()
-fig.savefig("bench_law.png", dpi=120)
+
+def worker():
+    from delam import engines
+    out = {"threads": O.numThreads}
+    test, pairs = dcb_lattice()
+    out["particles"], out["bonds"] = len(O.bodies), len(pairs)
+    out["law functor"] = timed()
+    test, pairs = dcb_lattice()
+    engines.fast_bonds(test.lam.law)
+    out["ParallelBondEngine"] = timed()
+    out["split"] = engine_split()
+    cohesion_moment(test, pairs)
+    out["CohesionMoment"] = timed()
+    print("BENCH " + json.dumps(out), flush=True)
+
+
+def main():
+    results = []
+    for threads in (1, 2):
+        cmd = ["yade", "-j", str(threads), "-n", "-x", sys.argv[0], str(STEPS)]
+        run = subprocess.run(cmd, env={**os.environ, "DELAM_BENCH_WORKER": "1"}, capture_output=True, text=True)
+        line = [ln for ln in run.stdout.splitlines() if ln.startswith("BENCH ")]
+        if run.returncode or not line:
+            sys.exit(f"bench worker with {threads} thread(s) failed:\n{run.stdout[-2000:]}\n{run.stderr[-2000:]}")
+        results.append(json.loads(line[0][6:]))
+    one, two = results
+    n = one["bonds"]
+    print(f"\nPaper DCB lattice: {one['particles']} particles, {n} bonds, {STEPS} steps, whole step per bond\n")
+    print("| bonds computed by | 1 thread: ns/bond/step | vs CohesionMoment | 2 threads: ns/bond/step "
+          "| vs CohesionMoment | 2-thread efficiency |")
+    print("|---|---|---|---|---|---|")
+    rows = []
+    for v in VARIANTS:
+        t1, t2 = one[v] / n * 1e9, two[v] / n * 1e9
+        r1, r2 = one[v] / one["CohesionMoment"], two[v] / two["CohesionMoment"]
+        eff = one[v] / (2 * two[v])
+        rows.append((t1, t2, r1, r2, eff))
+        print(f"| {v} | {t1:.0f} | {r1:.2f} | {t2:.0f} | {r2:.2f} | {100 * eff:.0f}% |")
+    print("\nParallelBondEngine scene, share of the step (1 thread / 2 threads): " + ", ".join(
+        f"{k} {one['split'][k]:.0f}%/{two['split'].get(k, 0):.0f}%" for k in one["split"]))
+    np.savetxt("bench_law.csv", np.array(rows), delimiter=",", fmt="%.4g",
+               header="ns_per_bond_1thread,ns_per_bond_2threads,ratio_1thread,ratio_2threads,efficiency_2threads"
+                      "  (rows: " + "; ".join(VARIANTS) + ")")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7.5, 3))
+    y = np.arange(len(VARIANTS))
+    ax.barh(y - 0.2, [r[0] for r in rows], 0.4, label="1 thread")
+    ax.barh(y + 0.2, [r[1] for r in rows], 0.4, label="2 threads")
+    ax.set_yticks(y, VARIANTS)
+    ax.set_xlabel("whole step per bond (ns)")
+    ax.set_title(f"Paper DCB lattice, {n} bonds")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig("bench_law.png", dpi=120)
+
+
+if os.environ.get("DELAM_BENCH_WORKER"):
+    worker()
+else:
+    main()

@@ -13,9 +13,17 @@ def write_bonds(engine, path):
     used, local = np.unique(ids, return_inverse=True)
     local = local.reshape(-1, 2)
     pos = np.array([tuple(O.bodies[int(i)].state.pos) for i in used], float).reshape(-1, 3)
-    role_ids = np.array([r.id for r in engine.roles], int)
-    roles = role_ids[np.asarray(engine.role, int)[keep]] if len(role_ids) else np.zeros(0, int)
-    force = np.asarray(engine.normalForce, float)[keep]
+    role_index = np.asarray(engine.role, int)[keep]
+    roles = np.array([(r.id, r.kn, r.radiusMultiplier) for r in engine.roles], float).reshape(-1, 3)
+    r1, r2 = np.asarray(engine.radius1)[keep], np.asarray(engine.radius2)[keep]
+    dist = np.linalg.norm(pos[local[:, 1]] - pos[local[:, 0]], axis=1)
+    pen = r1 + r2 - dist
+    area = np.pi * (roles[role_index, 2] * np.minimum(r1, r2)) ** 2
+    intact = state[keep] == 1
+    contact_kn = np.array([tuple(c) for c in engine.contact], float).reshape(-1, 3)[keep, 0]
+    force = np.where(intact, roles[role_index, 1] * area * (np.asarray(engine.initialPenetration)[keep] - pen),
+                     -contact_kn * np.maximum(pen, 0))
+    roles = roles[role_index, 0].astype(int)
     with open(path, "w") as f:
         f.write("# vtk DataFile Version 3.0\nparallel bonds\nASCII\nDATASET POLYDATA\n")
         f.write(f"POINTS {len(pos)} double\n")
