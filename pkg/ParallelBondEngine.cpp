@@ -8,11 +8,9 @@
 #include <pkg/common/Collider.hpp>
 #include <pkg/dem/ScGeom.hpp>
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <stdexcept>
-#ifdef YADE_OPENMP
-#include <omp.h>
-#endif
 
 namespace yade {
 
@@ -21,25 +19,6 @@ CREATE_LOGGER(ParallelBondEngine);
 
 // The per-bond functions are small and called once per bond and step: keep them in the loop's body.
 #define YADE_BOND_INLINE [[gnu::always_inline]] inline
-
-namespace {
-	int threadNum()
-	{
-#ifdef YADE_OPENMP
-		return omp_get_thread_num();
-#else
-		return 0;
-#endif
-	}
-	int threadCount()
-	{
-#ifdef YADE_OPENMP
-		return omp_get_max_threads();
-#else
-		return 1;
-#endif
-	}
-}
 
 void ParallelBondEngine::gather(size_t nBodies)
 {
@@ -58,22 +37,69 @@ void ParallelBondEngine::gather(size_t nBodies)
 	}
 }
 
-// Sum the threads' force and torque buffers into the scene, and zero them for the next step.
-void ParallelBondEngine::scatter(size_t nBodies, int nThreads)
+// Add the chunks' forces and torques to the scene, in chunk order, and zero them for the next step. Each particle's sum is
+// added by one thread straight into the container's total (which its sync() keeps): no per-thread copies to merge.
+void ParallelBondEngine::scatter(size_t nBodies)
 {
+	scene->forces.addForce(Body::id_t(nBodies) - 1, Vector3r::Zero()); // the container holds every particle
+	scene->forces.syncSizesOfContainers();
 #pragma omp parallel for schedule(static)
 	for (long id = 0; id < long(nBodies); id++) {
+		if (scatterStart[id] == scatterStart[id + 1]) continue;
 		Vector3r f = Vector3r::Zero(), t = Vector3r::Zero();
-		for (int th = 0; th < nThreads; th++) {
-			Vector3r& tf = threadForce[th * nBodies + id];
-			Vector3r& tt = threadTorque[th * nBodies + id];
-			f += tf;
-			t += tt;
-			tf = tt = Vector3r::Zero();
+		for (size_t k = scatterStart[id]; k < scatterStart[id + 1]; k++) {
+			f += chunkForce[scatterIndex[k]];
+			t += chunkTorque[scatterIndex[k]];
+			chunkForce[scatterIndex[k]] = chunkTorque[scatterIndex[k]] = Vector3r::Zero();
 		}
-		if (f != Vector3r::Zero()) scene->forces.addForce(id, f);
-		if (t != Vector3r::Zero()) scene->forces.addTorque(id, t);
+		scene->forces.addForceUnsynced(id, f);
+		scene->forces.addTorqueUnsynced(id, t);
 	}
+}
+
+// Split the bonds into a fixed number of contiguous chunks, each with its own force buffer over the particles it touches:
+// the sums are then made in the same order whatever the number of threads.
+void ParallelBondEngine::layout(size_t nBodies)
+{
+	const size_t n = id1.size();
+	chunks.assign(std::min<size_t>(nChunks, std::max<size_t>(n, 1)), Chunk {});
+	local1.resize(n);
+	local2.resize(n);
+	std::vector<long>                   stamp(nBodies, -1);
+	std::vector<int>                    localOf(nBodies, 0);
+	std::vector<std::pair<int, size_t>> owners; // (particle, buffer entry), in chunk order
+	size_t                              offset = 0;
+	for (size_t c = 0; c < chunks.size(); c++) {
+		Chunk& ch = chunks[c];
+		ch.begin  = c * n / chunks.size();
+		ch.end    = (c + 1) * n / chunks.size();
+		ch.offset = offset;
+		int count = 0;
+		for (size_t b = ch.begin; b < ch.end; b++) {
+			for (int id : { id1[b], id2[b] }) {
+				if (stamp[id] == long(c)) continue;
+				stamp[id]   = long(c);
+				localOf[id] = count++;
+				owners.push_back({ id, offset + localOf[id] });
+			}
+			local1[b] = localOf[id1[b]];
+			local2[b] = localOf[id2[b]];
+		}
+		offset += count;
+	}
+	std::stable_sort(owners.begin(), owners.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+	scatterStart.assign(nBodies + 1, 0);
+	scatterIndex.resize(owners.size());
+	for (size_t k = 0; k < owners.size(); k++) {
+		scatterStart[owners[k].first + 1]++;
+		scatterIndex[k] = owners[k].second;
+	}
+	for (size_t id = 0; id < nBodies; id++)
+		scatterStart[id + 1] += scatterStart[id];
+	chunkForce.assign(offset, Vector3r::Zero());
+	chunkTorque.assign(offset, Vector3r::Zero());
+	layoutBodies = nBodies;
+	layoutBonds  = n;
 }
 
 // Normal, penetration and shear increment as Ig2_Sphere_Sphere_ScGeom (avoidGranularRatcheting=False). The contact
@@ -114,18 +140,18 @@ Vector3r ParallelBondEngine::relativeRotation(size_t b, const Vector3r& n, Real&
 	return theta - twist * n;
 }
 
-YADE_BOND_INLINE void ParallelBondEngine::applyForce(size_t b, const Kinematics& k, const Vector3r& f1, Vector3r* force, Vector3r* torque) const
+YADE_BOND_INLINE void ParallelBondEngine::applyForce(size_t b, const Kinematics& k, const Vector3r& f1, Accumulator& acc) const
 {
-	const int      i = id1[b], j = id2[b];
+	const int      i = local1[b], j = local2[b];
 	const Vector3r c = k.normal.cross(f1); // (contact point - centre) x f1 = arm n x f1
-	force[i] += f1;
-	force[j] -= f1;
-	torque[i] += k.arm1 * c;
-	torque[j] += k.arm2 * c;
+	acc.force[i] += f1;
+	acc.force[j] -= f1;
+	acc.torque[i] += k.arm1 * c;
+	acc.torque[j] += k.arm2 * c;
 }
 
 // An intact bond: elastic forces and moments (Eqs. 4-7), then the failure check (Eq. 10) with the tractions of Eqs. 8-9.
-YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque)
+YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, Energies& e, Accumulator& acc)
 {
 	const RoleConstants& c    = constants[role[b]];
 	const Real           rb   = c.radiusMultiplier * math::min(radius1[b], radius2[b]);
@@ -156,12 +182,12 @@ YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, En
 			return;
 		}
 	}
-	applyForce(b, k, fn * k.normal - fs, force, torque);
+	applyForce(b, k, fn * k.normal - fs, acc);
 	if (c.moments) {
 		const Real     inertia = 0.25 * area * rb * rb;
 		const Vector3r moment  = (c.kn * inertia) * bending + (c.ks * 2 * inertia * twist) * k.normal;
-		torque[id1[b]] -= moment;
-		torque[id2[b]] += moment;
+		acc.torque[local1[b]] -= moment;
+		acc.torque[local2[b]] += moment;
 	}
 	if (scene->trackEnergy) {
 		const ParallelBondRole& r  = *roleTable[role[b]];
@@ -183,7 +209,7 @@ void ParallelBondEngine::breakBond(size_t b, const Kinematics& k, const Parallel
 }
 
 // What is left of a broken bond: repulsion while the particles overlap, Coulomb friction, no tension.
-void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque)
+void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, Accumulator& acc)
 {
 	if (k.penetration <= 0) {
 		bonded[b]     = -1;
@@ -198,60 +224,120 @@ void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, V
 	fs -= ks * k.shearIncrement;
 	e.friction += ParallelBondPhys::coulombSlip(fn, contact[b][2], ks, fs);
 	if (scene->trackEnergy) e.contactElastic += 0.5 * fn * fn / kn + ((ks > 0) ? 0.5 * fs.squaredNorm() / ks : Real(0));
-	applyForce(b, k, -fn * k.normal - fs, force, torque);
+	applyForce(b, k, -fn * k.normal - fs, acc);
 }
 
-void ParallelBondEngine::makeConstants()
+// The roles' parameters as the loop uses them; returns whether a stiffness changed since the last step.
+bool ParallelBondEngine::makeConstants()
 {
+	bool changed = constants.size() != roleTable.size();
 	constants.resize(roleTable.size());
 	needOrientations = false;
 	for (size_t r = 0; r < roleTable.size(); r++) {
 		const ParallelBondRole& role = *roleTable[r];
-		constants[r] = { role.kn,       role.ks,        role.radiusMultiplier, role.momentFactor, 1 / (2 * role.kn * role.GIc),
-                                 (role.ks > 0) ? 1 / (2 * role.ks * role.GIIc) : Real(0), role.moments, role.breakable };
+		const RoleConstants     c { role.kn,           role.ks,      role.radiusMultiplier, role.momentFactor, 1 / (2 * role.kn * role.GIc),
+                                        (role.ks > 0) ? 1 / (2 * role.ks * role.GIIc) : Real(0), role.moments, role.breakable };
+		changed = changed or c.kn != constants[r].kn or c.ks != constants[r].ks or c.radiusMultiplier != constants[r].radiusMultiplier
+		        or c.moments != constants[r].moments;
+		constants[r]     = c;
 		needOrientations = needOrientations or role.moments;
 	}
+	return changed;
 }
 
 void ParallelBondEngine::action()
 {
 	if (id1.empty()) return;
-	const size_t nBodies  = scene->bodies->size();
-	const int    nThreads = threadCount();
-	if (threadForce.size() != nBodies * nThreads) {
-		threadForce.assign(nBodies * nThreads, Vector3r::Zero());
-		threadTorque.assign(nBodies * nThreads, Vector3r::Zero());
+	const size_t nBodies = scene->bodies->size();
+	if (nBodies != layoutBodies or id1.size() != layoutBonds or chunks.empty()) {
+		layout(nBodies);
+		criticalDt = criticalTimeStep();
 	}
-	makeConstants();
+	if (makeConstants()) criticalDt = criticalTimeStep();
+	limitTimeStep();
 	gather(nBodies);
-	const Real dt = scene->dt;
-	Real       elastic = 0, fracture = 0, contactElastic = 0, friction = 0;
-	long       dropped = 0;
-#pragma omp parallel for schedule(static) reduction(+ : elastic, fracture, contactElastic, friction, dropped)
-	for (long b = 0; b < long(id1.size()); b++) {
-		if (bonded[b] < 0) continue;
-		const int        th = threadNum();
-		Energies         e;
-		const Kinematics k = kinematics(b, dt);
-		if (bonded[b]) bond(b, k, e, &threadForce[th * nBodies], &threadTorque[th * nBodies]);
-		else
-			crackFace(b, k, e, &threadForce[th * nBodies], &threadTorque[th * nBodies]);
-		normal[b] = k.normal;
-		elastic += e.elastic;
-		fracture += e.fracture;
-		contactElastic += e.contactElastic;
-		friction += e.friction;
-		dropped += (bonded[b] < 0);
+	const Real            dt = scene->dt;
+	std::vector<Energies> energies(chunks.size());
+	std::vector<long>     dropped(chunks.size(), 0);
+#pragma omp parallel for schedule(dynamic, 1)
+	for (long c = 0; c < long(chunks.size()); c++) {
+		const Chunk& ch = chunks[c];
+		Accumulator  acc { &chunkForce[ch.offset], &chunkTorque[ch.offset] };
+		Energies     e; // local: the chunks' entries share cache lines
+		long         gone = 0;
+		for (size_t b = ch.begin; b < ch.end; b++) {
+			if (bonded[b] < 0) continue;
+			const Kinematics k = kinematics(b, dt);
+			if (bonded[b]) bond(b, k, e, acc);
+			else
+				crackFace(b, k, e, acc);
+			normal[b] = k.normal;
+			gone += (bonded[b] < 0);
+		}
+		energies[c] = e;
+		dropped[c]  = gone;
 	}
-	scatter(nBodies, nThreads);
+	scatter(nBodies);
+	Energies sum;
+	for (size_t c = 0; c < chunks.size(); c++) {
+		sum.elastic += energies[c].elastic;
+		sum.fracture += energies[c].fracture;
+		sum.contactElastic += energies[c].contactElastic;
+		sum.friction += energies[c].friction;
+		removed += dropped[c];
+	}
 	if (scene->trackEnergy) {
-		scene->energy->add(elastic, "bondElastic", elasticIx, /*reset*/ true);
-		scene->energy->add(contactElastic, "contactElastic", contactIx, /*reset*/ true);
-		if (fracture != 0) scene->energy->add(fracture, "bondFracture", fractureIx, /*reset*/ false);
-		if (friction != 0) scene->energy->add(friction, "contactFriction", frictionIx, /*reset*/ false);
+		scene->energy->add(sum.elastic, "bondElastic", elasticIx, /*reset*/ true);
+		scene->energy->add(sum.contactElastic, "contactElastic", contactIx, /*reset*/ true);
+		if (sum.fracture != 0) scene->energy->add(sum.fracture, "bondFracture", fractureIx, /*reset*/ false);
+		if (sum.friction != 0) scene->energy->add(sum.friction, "contactFriction", frictionIx, /*reset*/ false);
 	}
-	removed += dropped;
 	if (removed > long(id1.size()) / 16) compact();
+}
+
+// Gershgorin's bound: the highest frequency of the bonded lattice is at most sqrt(2 k / m) per particle, k the sum of its
+// bond stiffnesses (translation) or k_s A arm^2 + k_n I (rotation), so a step up to sqrt(2 m / k) is stable.
+Real ParallelBondEngine::criticalTimeStep() const
+{
+	const size_t      nBodies = scene->bodies->size();
+	std::vector<Real> kt(nBodies, 0), kr(nBodies, 0);
+	for (size_t b = 0; b < id1.size(); b++) {
+		if (bonded[b] < 0) continue;
+		Real kn, ks, bendingStiffness = 0;
+		if (bonded[b]) {
+			const ParallelBondRole& r = *roleTable[role[b]];
+			const auto              s = r.section(radius1[b], radius2[b]);
+			kn                        = r.kn * s.area;
+			ks                        = r.ks * s.area;
+			if (r.moments) bendingStiffness = math::max(r.kn * s.inertia, r.ks * s.polar);
+		} else {
+			kn = contact[b][0];
+			ks = contact[b][1];
+		}
+		kt[id1[b]] += math::max(kn, ks);
+		kt[id2[b]] += math::max(kn, ks);
+		kr[id1[b]] += ks * radius1[b] * radius1[b] + bendingStiffness;
+		kr[id2[b]] += ks * radius2[b] * radius2[b] + bendingStiffness;
+	}
+	Real dt = std::numeric_limits<Real>::infinity();
+	for (size_t id = 0; id < nBodies; id++) {
+		const auto& body = (*scene->bodies)[id];
+		if (not body) continue;
+		const State& s = *body->state;
+		if (kt[id] > 0 and s.mass > 0) dt = math::min(dt, math::sqrt(2 * s.mass / kt[id]));
+		if (kr[id] > 0 and s.inertia.minCoeff() > 0) dt = math::min(dt, math::sqrt(2 * s.inertia.minCoeff() / kr[id]));
+	}
+	return dt;
+}
+
+void ParallelBondEngine::limitTimeStep()
+{
+	if (not limitDt or not(scene->dt > criticalDt)) return;
+	LOG_WARN(
+	        "O.dt = " << scene->dt << " s exceeds the stable time step of the parallel bonds, " << criticalDt
+	                  << " s (Gershgorin bound sqrt(2 m / k)): reduced to " << criticalDt << " s. Set a smaller O.dt, or limitDt=False to keep it.");
+	scene->dt = criticalDt;
+	dtLimited++;
 }
 
 // Drop the entries of bonds that broke and separated, keeping the order of the others.
@@ -337,6 +423,7 @@ long ParallelBondEngine::adopt(bool all)
 	}
 	for (const auto& t : taken)
 		scene->interactions->erase(t.I->getId1(), t.I->getId2(), t.I->linIx);
+	criticalDt = criticalTimeStep();
 	return long(taken.size());
 }
 

@@ -27,21 +27,37 @@ class ParallelBondEngine : public GlobalEngine {
 	struct Energies {
 		Real elastic = 0, fracture = 0, contactElastic = 0, friction = 0;
 	};
+	// A contiguous range of bonds, summing its forces into its own buffer (from offset) over the particles it touches.
+	struct Chunk {
+		size_t begin = 0, end = 0, offset = 0;
+	};
+	// Where the bonds of one chunk add their forces: a bond's particles at its local1, local2 indices.
+	struct Accumulator {
+		Vector3r *force, *torque;
+	};
+	static constexpr size_t    nChunks = 32; // fixed, so that results do not depend on the number of threads
 	std::vector<Particle>      particles;
 	std::vector<RoleConstants> constants;
-	std::vector<Vector3r> threadForce, threadTorque; // [thread * bodies + id]
-	bool                  needOrientations = false;
-	long                  removed          = 0;
+	std::vector<Chunk>         chunks;
+	std::vector<Vector3r>      chunkForce, chunkTorque;
+	std::vector<int>           local1, local2;              // per bond: its particles' indices in its chunk's buffer
+	std::vector<size_t>        scatterStart, scatterIndex;  // per particle: its buffer entries, in chunk order
+	size_t                     layoutBodies = 0, layoutBonds = 0;
+	bool                       needOrientations = false;
+	long                       removed          = 0;
 
 	void       gather(size_t nBodies);
-	void       scatter(size_t nBodies, int nThreads);
+	void       scatter(size_t nBodies);
+	void       layout(size_t nBodies);
+	Real       criticalTimeStep() const;
+	void       limitTimeStep();
 	Kinematics kinematics(size_t b, Real dt) const;
-	void       bond(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque);
-	void       crackFace(size_t b, const Kinematics& k, Energies& e, Vector3r* force, Vector3r* torque);
+	void       bond(size_t b, const Kinematics& k, Energies& e, Accumulator& acc);
+	void       crackFace(size_t b, const Kinematics& k, Energies& e, Accumulator& acc);
 	Vector3r   relativeRotation(size_t b, const Vector3r& normal, Real& twist) const;
 	void       breakBond(size_t b, const Kinematics& k, const ParallelBondRole::Release& g, Real energy);
-	void       applyForce(size_t b, const Kinematics& k, const Vector3r& force1, Vector3r* force, Vector3r* torque) const;
-	void       makeConstants();
+	void       applyForce(size_t b, const Kinematics& k, const Vector3r& force1, Accumulator& acc) const;
+	bool       makeConstants();
 	void       compact();
 
 public:
@@ -57,7 +73,8 @@ public:
 		"the same kinematics, forces, moments, failure criterion (Eq. 10), crack-face contact after a break, break record and energy terms; the shared parameters stay in the :yref:`ParallelBondRole` objects.\n\n"
 		"Put it after :yref:`ForceResetter` and call :yref:`adopt<ParallelBondEngine.adopt>` once the bonds exist (e.g. made by ``LatticeBuilder``): the intact bonds move from :yref:`O.interactions<Omega.interactions>` into the engine. "
 		"Bonds between particles a collider could bring into contact (both :yref:`bounded<Body.bounded>`, with compatible :yref:`groupMask<Body.groupMask>`) stay in the interaction container unless ``all=True``, so that a collider in the scene does not create a second interaction beside a bond. "
-		"Particle rotations are read only where a role has :yref:`moments<ParallelBondRole.moments>`. A broken bond is a frictional contact while its particles touch and is dropped afterwards; periodic scenes are not supported.",
+		"Particle rotations are read only where a role has :yref:`moments<ParallelBondRole.moments>`. "
+		"The bonds are summed in a fixed number of chunks in a fixed order, so that a run gives the same result with any number of OpenMP threads; :yref:`O.dt<Omega.dt>` above the bonds' stable step is reduced, with a warning (:yref:`limitDt<ParallelBondEngine.limitDt>`). A broken bond is a frictional contact while its particles touch and is dropped afterwards; periodic scenes are not supported.",
 		((bool,recordBreaks,false,,"Record every break in :yref:`breaks<ParallelBondEngine.breaks>`; nothing is recorded otherwise."))
 		((shared_ptr<ParallelBondBreakRecord>,breaks,new ParallelBondBreakRecord,,"The break record (may be shared with the law functor)."))
 		((std::vector<shared_ptr<ParallelBondRole>>,roleTable,,Attr::hidden,"Roles of the held bonds (``roles`` in Python)."))
@@ -72,6 +89,9 @@ public:
 		((std::vector<Vector3r>,shearForce,,Attr::readonly,"Shear force of the bond as sustained by particle 2, YADE's sign [N]."))
 		((std::vector<Quaternionr>,rotation0,,Attr::hidden,"Relative orientation of the particles when the bond was made, $q_1^{0*}q_2^0$ (for roles with moments)."))
 		((std::vector<Vector3r>,contact,,Attr::readonly,"Crack-face contact of each bond after it breaks: normal stiffness [N/m], shear stiffness [N/m], friction coefficient [-]."))
+		((bool,limitDt,true,,"Reduce :yref:`O.dt<Omega.dt>` to :yref:`criticalDt<ParallelBondEngine.criticalDt>` (with a warning) when it is larger."))
+		((Real,criticalDt,0,(Attr::readonly|Attr::noSave),"Time step below which the held bonds are guaranteed stable, $\\min\\sqrt{2m/k}$ over the particles' translations and rotations (Gershgorin's bound) [s]; updated when the bonds or the roles' stiffnesses change."))
+		((long,dtLimited,0,Attr::readonly,"How many times :yref:`O.dt<Omega.dt>` was reduced to :yref:`criticalDt<ParallelBondEngine.criticalDt>` [-]."))
 		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
 		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))
 		((int,contactIx,-1,(Attr::hidden|Attr::noSave),"Index of ``contactElastic`` in :yref:`O.energy<Omega.energy>`."))

@@ -10,7 +10,8 @@ particles and bonds, with no collider and the load points opening at 0.1 m/s:
 2. ``Law2_ScGeom_ParallelBondPhys_Brittle`` in the InteractionLoop (one interaction per bond),
 3. ``ParallelBondEngine`` (all bonds in one loop over contiguous arrays).
 
-Each is run with 1 and with 2 OpenMP threads (a child yade per thread count). Prints a markdown
+Each is run with 1 and with 2 OpenMP threads (a child yade per thread count), the best of three
+runs of *steps* steps each. Prints a markdown
 table of the whole step's cost per bond (ns), the ratio to CohesionMoment and the 2-thread
 efficiency, and the engine's time split (``yade.timing``); writes bench_law.csv and
 bench_law.png in the working directory.
@@ -37,33 +38,42 @@ def dcb_lattice():
 
 
 def cohesion_moment(test, pairs):
-    """The same particles and bonds with CohFrictMat and CohesionMoment."""
+    """The same particles and bonds with YADE's cohesive law as the issue's peer script sets it up
+    (../shared/peer/yade_cohfrict_dcb_lattice.py: CohFrictMat with moments, incremental form),
+    bonds created in (id1, id2) order."""
+    import math
     from yade.wrapper import (CohFrictMat, ForceResetter, Ig2_Sphere_Sphere_ScGeom6D, InteractionLoop,
                               Ip2_CohFrictMat_CohFrictMat_CohFrictPhys,
                               Law2_ScGeom6D_CohFrictPhys_CohesionMoment, NewtonIntegrator)
     state = [(tuple(b.state.pos), b.shape.radius, b.state.blockedDOFs, tuple(b.state.vel)) for b in O.bodies]
     dt = O.dt
     O.reset()
-    mat = O.materials.append(CohFrictMat(young=130e9, poisson=0.3, density=1550, normalCohesion=1e12,
-                                         shearCohesion=1e12, momentRotationLaw=True, isCohesive=True))
+    mat = O.materials.append(CohFrictMat(young=130e9, poisson=0.3, density=1600, frictionAngle=math.radians(30),
+                                         isCohesive=True, normalCohesion=1e12, shearCohesion=1e12, fragile=True,
+                                         momentRotationLaw=True, alphaKr=2.0, alphaKtw=2.0, etaRoll=-1,
+                                         etaTwist=-1))
     O.bodies.append([utils.sphere(pos, r, material=mat) for pos, r, _, _ in state])
     for b, (_, _, blocked, vel) in zip(O.bodies, state):
         b.state.blockedDOFs, b.state.vel = blocked, vel
-    ip2 = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionOnNewContacts=True)
+    ip2 = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)
     O.engines = [ForceResetter(),
-                 InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D()], [ip2], [Law2_ScGeom6D_CohFrictPhys_CohesionMoment()]),
+                 InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D()], [ip2],
+                                 [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True)]),
                  NewtonIntegrator(damping=0.0)]
-    for i, j in pairs:
+    for i, j in sorted((min(a, b), max(a, b)) for a, b in pairs):
         utils.createInteraction(int(i), int(j))
-    ip2.setCohesionOnNewContacts = False
     O.dt = dt
 
 
-def timed():
+def timed(repeats=3):
+    """Seconds per step: the best of *repeats* runs of STEPS (the machine is shared and noisy)."""
     O.run(20, True)  # warm-up: first-step allocations
-    t0 = time.perf_counter()
-    O.run(STEPS, True)
-    return (time.perf_counter() - t0) / STEPS
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        O.run(STEPS, True)
+        best = min(best, (time.perf_counter() - t0) / STEPS)
+    return best
 
 
 def engine_split():
