@@ -249,12 +249,15 @@ void ParallelBondEngine::action()
 {
 	if (id1.empty()) return;
 	const size_t nBodies = scene->bodies->size();
+	bool changed = makeConstants();
 	if (nBodies != layoutBodies or id1.size() != layoutBonds or chunks.empty()) {
 		layout(nBodies);
-		criticalDt = criticalTimeStep();
+		changed = true;
 	}
-	if (makeConstants()) criticalDt = criticalTimeStep();
+	// masses may have changed too when the user changes O.dt
+	if (changed or scene->dt != checkedDt) criticalDt = criticalTimeStep();
 	limitTimeStep();
+	checkedDt = scene->dt;
 	gather(nBodies);
 	const Real            dt = scene->dt;
 	std::vector<Energies> energies(chunks.size());

@@ -43,6 +43,7 @@ class ParallelBondEngine : public GlobalEngine {
 	std::vector<int>           local1, local2;              // per bond: its particles' indices in its chunk's buffer
 	std::vector<size_t>        scatterStart, scatterIndex;  // per particle: its buffer entries, in chunk order
 	size_t                     layoutBodies = 0, layoutBonds = 0;
+	Real                       checkedDt    = -1; // O.dt of the last step, to notice a user's change
 	bool                       needOrientations = false;
 	long                       removed          = 0;
 
@@ -90,7 +91,7 @@ public:
 		((std::vector<Quaternionr>,rotation0,,Attr::hidden,"Relative orientation of the particles when the bond was made, $q_1^{0*}q_2^0$ (for roles with moments)."))
 		((std::vector<Vector3r>,contact,,Attr::readonly,"Crack-face contact of each bond after it breaks: normal stiffness [N/m], shear stiffness [N/m], friction coefficient [-]."))
 		((bool,limitDt,true,,"Reduce :yref:`O.dt<Omega.dt>` to :yref:`criticalDt<ParallelBondEngine.criticalDt>` (with a warning) when it is larger."))
-		((Real,criticalDt,0,(Attr::readonly|Attr::noSave),"Time step below which the held bonds are guaranteed stable, $\\min\\sqrt{2m/k}$ over the particles' translations and rotations (Gershgorin's bound) [s]; updated when the bonds or the roles' stiffnesses change."))
+		((Real,criticalDt,0,(Attr::readonly|Attr::noSave),"Time step below which the held bonds are guaranteed stable, $\\min\\sqrt{2m/k}$ over the particles' translations and rotations (Gershgorin's bound) [s]; updated when the bonds, the roles' stiffnesses or :yref:`O.dt<Omega.dt>` change."))
 		((long,dtLimited,0,Attr::readonly,"How many times :yref:`O.dt<Omega.dt>` was reduced to :yref:`criticalDt<ParallelBondEngine.criticalDt>` [-]."))
 		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
 		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))

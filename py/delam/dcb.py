@@ -44,6 +44,7 @@ class DCBParams:
     damping: float = 0.0           # NewtonIntegrator local damping [-]
     target: float = 12e-3          # m, final opening
     dt_safety: float = 0.6         # fraction of sqrt(m/k) (packing.stable_dt)
+    density_scaling: float = 1.0   # particle masses and inertias x this (time step x its square root) [-]
     interval: int = 500            # steps between samples
     track_energy: bool = False
     fast_bonds: bool = True        # bonds in ParallelBondEngine (False: one interaction each, the law functor)
@@ -74,7 +75,7 @@ def params(preset="paper", **overrides):
 def check_params(p):
     """Raise ValueError naming the first DCBParams field (or subclass field) that cannot work."""
     from delam.calibration import check_positive
-    for name in ("rate", "target", "dt_safety", "width", "thickness"):
+    for name in ("rate", "target", "dt_safety", "width", "thickness", "density_scaling"):
         check_positive(name, getattr(p, name))
     if p.model_width is not None:
         check_positive("model_width", p.model_width)
@@ -111,6 +112,9 @@ class DCB:
             interface=Interface(model=p.model, kn=p.kn, GIc=p.GIc, GIIc=p.GIIc, A=p.A, B=p.B, split=p.split),
             groups=self._groups(), damping=p.damping)
         self.scale = p.width / model_width
+        if p.density_scaling != 1:
+            for b in O.bodies:
+                b.state.mass, b.state.inertia = b.state.mass * p.density_scaling, b.state.inertia * p.density_scaling
         self.upper = [int(i) for i in self.lam.groups["load_upper"]]
         self.lower = [int(i) for i in self.lam.groups["load_lower"]]
         self._boundary_conditions()

@@ -1,0 +1,163 @@
+"""Hard cases that must stay numerically stable (issue: accuracy versus time), on small specimens."""
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from yade import O
+from yade.wrapper import PyRunner
+
+from delam import dcb, packing
+from delam.packing import Interface, Ply
+
+D = 1.08e-3 / 2  # particle diameter of the paper's DCB with 3 layers per arm
+SMALL = dict(layers=2, model_width=2 * D, length=0.03, a0=0.01)
+QUASI_STATIC_RATIO = 0.05  # largest kinetic / strain energy before the first break for a peak within 2%
+
+
+class WorkMeter:
+    """External work [J] of the prescribed load points, the sum of -f_z v_z dt over every step: the
+    loader holds their z velocity (blocked z DOF) against the force f_z the lattice exerts; their
+    free x and y exchange no work with it."""
+
+    def __init__(self, ids):
+        import builtins
+        self.ids, self.work, self.rows = list(ids), 0.0, []
+        builtins.delam_work = self
+        O.engines = O.engines + [PyRunner(iterPeriod=1, command="delam_work.step()")]
+
+    def step(self):
+        self.work -= sum(O.forces.f(i)[2] * O.bodies[i].state.vel[2] for i in self.ids) * O.dt
+        if O.iter % 100 == 0:
+            e = dict(O.energy.items())
+            self.rows.append((self.work, e.get("kinetic", 0.0), e.get("bondElastic", 0.0), e.get("bondFracture", 0.0),
+                              e.get("nonviscDamp", 0.0) + e.get("contactFriction", 0.0) + e.get("contactElastic", 0.0)))
+
+
+def balance(rate, damping, **kw):
+    """Run a small DCB with energy tracking; returns (test, rows of WorkMeter, initial kinetic energy)."""
+    p = dcb.params("paper", **{**SMALL, "rate": rate, "damping": damping, "track_energy": True, **kw})
+    t = dcb.DCB(p)
+    for i in t.upper + t.lower:  # prescribed DOFs are not damped: keep them out of the damping account
+        O.bodies[i].state.isDamped = False
+    kinetic0 = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in t.upper + t.lower)
+    meter = WorkMeter(t.upper + t.lower)
+    O.run(int(p.target / p.rate / O.dt), True)
+    return t, np.array(meter.rows), kinetic0
+
+
+def balance_error(rows, kinetic0):
+    """Largest |W - (dKE + elastic + fracture + dissipated)| / W once W is 10% of its final value."""
+    work, kinetic, elastic, fracture, dissipated = rows.T
+    late = work > 0.1 * work[-1]
+    return np.max(np.abs(work - (kinetic - kinetic0 + elastic + fracture + dissipated))[late] / work[late])
+
+
+def test_stiffest_interface_closes_the_energy_balance():
+    """12,000 GPa/m, the automatic time step, damping 0.1: no NaN, and external work equals strain
+    + kinetic + fracture + damping within 1% through a run that cracks."""
+    t, rows, kinetic0 = balance(rate=1.0, damping=0.1, kn=1.2e13, target=2.0e-3)
+    assert np.all(np.isfinite(rows))
+    assert len(t.lam.law.breaks) > 5 and rows[-1, 3] > 0.05 * rows[-1, 0]  # it cracked
+    assert balance_error(rows, kinetic0) < 0.01
+
+
+def test_fast_undamped_loading_stays_bounded_and_breaks_behind_the_wave():
+    """5 m/s with no damping: no blow-up (energy balance within 1%, speeds bounded by the loading),
+    and no bond breaks before the fastest wave of the lattice, sqrt(E1 / rho), could reach it."""
+    t, rows, kinetic0 = balance(rate=5.0, damping=0.0, target=2.0e-3)
+    assert np.all(np.isfinite(rows)) and balance_error(rows, kinetic0) < 0.01
+    speeds = np.array([b.state.vel.norm() for b in O.bodies])
+    assert speeds.max() < 20 * 5.0
+    rec = t.lam.law.breaks
+    assert len(rec) > 5
+    c = math.sqrt(t.p.E1 / t.p.density)
+    x = np.array([v[0] for v in rec.pos]) - t.x_load
+    assert np.all(np.array(rec.time) >= (x - 2 * t.d) / c)  # x / c: the earliest the loading is felt at x
+
+
+def test_time_step_above_the_critical_one_is_reduced_before_it_diverges(capfd):
+    p = dcb.params("paper", **SMALL, rate=1.0)
+    t = dcb.DCB(p)
+    start = np.array([tuple(b.state.pos) for b in O.bodies])
+    critical = t.engine.criticalDt
+    assert O.dt < critical  # the scene's own step is below the bound
+    O.dt = 3 * critical
+    O.run(500, True)
+    assert t.engine.dtLimited == 1 and O.dt == pytest.approx(critical, rel=1e-12)
+    assert "reduced to" in capfd.readouterr().err
+    moved = np.abs(np.array([tuple(b.state.pos) for b in O.bodies]) - start).max()
+    assert moved < 1e-4  # 500 steps at 1 m/s move the load points by a few micrometres
+    # without the guard the same step diverges: the guard is what kept the state finite
+    t = dcb.DCB(p)
+    t.engine.limitDt = False
+    O.dt = 3 * t.engine.criticalDt
+    O.run(500, True)
+    moved = np.nan_to_num(np.abs(np.array([tuple(b.state.pos) for b in O.bodies]) - start), nan=np.inf).max()
+    assert moved > 1e-2
+
+
+def test_undamped_elastic_lattice_keeps_its_energy_for_a_million_steps():
+    """A free single-arm lattice vibrating in its bending modes: total energy (kinetic + bonds),
+    averaged over 50 samples at the start and at the end of 10^6 steps, drifts by less than 0.1%."""
+    O.reset()
+    lam = packing.generate(4e-3, 2 * D, 2 * D, layers=2, a0=0.0, ply=Ply(130e9, 6.5e9, 2.7e9, 1550.0),
+                           interface=Interface(), arms=1)
+    import delam
+    engine = delam.fast_bonds(lam.law)
+    O.dt = packing.stable_dt(lam)
+    length = 4e-3
+    for b in O.bodies:
+        b.state.vel = (0, 0, 0.05 * math.cos(math.pi * b.state.pos[0] / length))
+    O.trackEnergy = True
+    samples = []
+    import builtins
+    builtins.delam_samples = samples
+    O.engines = O.engines + [PyRunner(iterPeriod=1000, command="delam_samples.append(O.energy['kinetic'] + "
+                                                              "O.energy['bondElastic'])")]
+    O.run(1_000_000, True)
+    assert len(engine) == lam.n_bonds and len(samples) >= 999
+    first, last = np.mean(samples[:50]), np.mean(samples[-50:])
+    assert first > 0 and abs(last / first - 1) < 1e-3, f"drift {last / first - 1:.2e}"
+
+
+def test_one_and_two_threads_give_the_same_run(tmp_path):
+    """The bonds are summed in fixed chunks in a fixed order: a DCB that cracks gives bit-identical
+    positions and the same breaks in the same order with 1 and with 2 OpenMP threads."""
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "threads_run.py")
+    out = {}
+    for threads in (1, 2):
+        path = str(tmp_path / f"run{threads}.npz")
+        run = subprocess.run(["yade", "-j", str(threads), "-n", "-x", script, path], capture_output=True, text=True)
+        assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+        out[threads] = np.load(path)
+    assert len(out[1]["iter"]) > 5
+    for key in ("pos", "iter", "ids"):
+        assert np.array_equal(out[1][key], out[2][key]), key
+
+
+def test_density_scaling_keeps_the_quasi_static_peak():
+    """Masses x16 (time step x4, a quarter of the steps) at the same opening rate: the peak load stays
+    within 2% of the unscaled run while the kinetic energy stays below 5% of the strain energy up to
+    the first break (the threshold the accuracy map reports: QUASI_STATIC_RATIO)."""
+    peaks, ratios, steps = [], [], []
+    for scaling in (1.0, 16.0):
+        p = dcb.params("paper", **SMALL, rate=0.5, damping=0.1, target=1.6e-3, interval=50, track_energy=True,
+                       density_scaling=scaling)
+        t = dcb.DCB(p)
+        from delam import runner
+        rec = runner.Recorder(t, interval=p.interval, quiet=True)
+        runner.run()
+        table = rec.table
+        peaks.append(t.smoothed(table[:, 1]).max())
+        # kinetic energy of the free particles: less the load points' own (constant) motion
+        kinetic = table[:, 6] - sum(0.5 * O.bodies[i].state.mass * t.p.rate ** 2 / 4 for i in t.upper + t.lower)
+        # quasi-static loading up to the first break (each brittle break then sends a burst of waves)
+        loaded = (table[:, 7] > 0.05 * np.nanmax(table[:, 7])) & (table[:, 4] + table[:, 5] == 0)
+        ratios.append(np.max(kinetic[loaded] / table[loaded, 7]))
+        steps.append(O.iter)
+    assert steps[1] < 0.3 * steps[0]
+    assert peaks[1] == pytest.approx(peaks[0], rel=0.02)
+    assert max(ratios) < QUASI_STATIC_RATIO, ratios
