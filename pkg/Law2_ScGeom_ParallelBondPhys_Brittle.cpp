@@ -62,7 +62,7 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::crackFaceContact(ScGeom& geom, Parall
 	phys.normalForce = fn * geom.normal;
 	geom.rotate(phys.shearForce);
 	phys.shearForce -= phys.ks * geom.shearIncrement();
-	const Real slip  = ParallelBondPhys::coulombSlip(fn, phys.tangensOfFrictionAngle, phys.ks, phys.shearForce);
+	const Real slip = ParallelBondPhys::coulombSlip(fn, phys.tangensOfFrictionAngle, phys.ks, phys.shearForce);
 	if (scene->trackEnergy and slip != 0) scene->energy->add(slip, "contactFriction", frictionIx, /*reset*/ false);
 	if (scene->trackEnergy) {
 		Real elastic = 0.5 * fn * fn / phys.kn;

@@ -28,11 +28,11 @@ void ParallelBondEngine::gather(size_t nBodies)
 	for (long id = 0; id < long(nBodies); id++) {
 		const auto& b = bodies[id];
 		if (not b) continue;
-		const State& s  = *b->state;
-		Particle&    p  = particles[id];
-		p.pos           = s.pos;
-		p.vel           = s.vel;
-		p.angVel        = s.angVel;
+		const State& s = *b->state;
+		Particle&    p = particles[id];
+		p.pos          = s.pos;
+		p.vel          = s.vel;
+		p.angVel       = s.angVel;
 		if (needOrientations) p.ori = s.ori;
 	}
 }
@@ -128,7 +128,7 @@ Vector3r ParallelBondEngine::relativeRotation(size_t b, const Vector3r& n, Real&
 {
 	Quaternionr delta(particles[id1[b]].ori * rotation0[b] * particles[id2[b]].ori.conjugate());
 	if (delta.w() < 0) delta.coeffs() *= -1; // the same rotation, with angle in [0, pi]
-	const Vector3r v = delta.vec();
+	const Vector3r v  = delta.vec();
 	const Real     s2 = v.squaredNorm();
 	Vector3r       theta;
 	if (s2 < 1e-6) theta = 2 * (1 + s2 * (1. / 6 + s2 * (3. / 40))) * v; // 2 asin(s)/s, series to s^4: error below s^6 = 1e-18
@@ -161,7 +161,7 @@ YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, En
 	fs -= fs.cross(k.orthonormalAxis);
 	fs -= fs.cross(k.twistAxis);
 	fs -= (c.ks * area) * k.shearIncrement;
-	const Real fs2 = fs.squaredNorm();
+	const Real fs2     = fs.squaredNorm();
 	Vector3r   bending = Vector3r::Zero();
 	Real       twist   = 0;
 	if (c.moments) bending = relativeRotation(b, k.normal, twist);
@@ -173,10 +173,10 @@ YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, En
 		} else
 			tau2 = fs2 / (area * area);
 		if (sigma * sigma * c.cI + tau2 * c.cII >= 1) {
-			const ParallelBondRole& r = *roleTable[role[b]];
-			const auto              s = r.section(radius1[b], radius2[b]);
-			const Real mb = r.kn * s.inertia * bending.norm(), mt = r.ks * s.polar * math::abs(twist);
-			const Real released = r.storedEnergy(fn * fn, fs2, mb * mb, mt * mt, s);
+			const ParallelBondRole& r  = *roleTable[role[b]];
+			const auto              s  = r.section(radius1[b], radius2[b]);
+			const Real              mb = r.kn * s.inertia * bending.norm(), mt = r.ks * s.polar * math::abs(twist);
+			const Real              released = r.storedEnergy(fn * fn, fs2, mb * mb, mt * mt, s);
 			e.fracture += released;
 			breakBond(b, k, r.release(fn, math::sqrt(fs2), mb, mt, s), released);
 			return;
@@ -201,7 +201,17 @@ void ParallelBondEngine::breakBond(size_t b, const Kinematics& k, const Parallel
 {
 	if (recordBreaks) {
 #pragma omp critical(ParallelBondBreakRecord)
-		breaks->add(scene->iter, scene->time, particles[id1[b]].pos + k.arm1 * k.normal, k.normal, id1[b], id2[b], roleTable[role[b]]->id, g.GI, g.GII, energy);
+		breaks->add(
+		        scene->iter,
+		        scene->time,
+		        particles[id1[b]].pos + k.arm1 * k.normal,
+		        k.normal,
+		        id1[b],
+		        id2[b],
+		        roleTable[role[b]]->id,
+		        g.GI,
+		        g.GII,
+		        energy);
 	}
 	shearForce[b] = Vector3r::Zero();
 	// particles pressed together go on as a crack-face contact from the next step
@@ -217,8 +227,8 @@ void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, A
 		return;
 	}
 	const Real kn = contact[b][0], ks = contact[b][1];
-	const Real fn  = kn * k.penetration;
-	Vector3r&  fs  = shearForce[b];
+	const Real fn = kn * k.penetration;
+	Vector3r&  fs = shearForce[b];
 	fs -= fs.cross(k.orthonormalAxis);
 	fs -= fs.cross(k.twistAxis);
 	fs -= ks * k.shearIncrement;
@@ -235,8 +245,14 @@ bool ParallelBondEngine::makeConstants()
 	needOrientations = false;
 	for (size_t r = 0; r < roleTable.size(); r++) {
 		const ParallelBondRole& role = *roleTable[r];
-		const RoleConstants     c { role.kn,           role.ks,      role.radiusMultiplier, role.momentFactor, 1 / (2 * role.kn * role.GIc),
-                                        (role.ks > 0) ? 1 / (2 * role.ks * role.GIIc) : Real(0), role.moments, role.breakable };
+		const RoleConstants     c { role.kn,
+                                        role.ks,
+                                        role.radiusMultiplier,
+                                        role.momentFactor,
+                                        1 / (2 * role.kn * role.GIc),
+                                        (role.ks > 0) ? 1 / (2 * role.ks * role.GIIc) : Real(0),
+                                        role.moments,
+                                        role.breakable };
 		changed = changed or c.kn != constants[r].kn or c.ks != constants[r].ks or c.radiusMultiplier != constants[r].radiusMultiplier
 		        or c.moments != constants[r].moments;
 		constants[r]     = c;
@@ -249,7 +265,7 @@ void ParallelBondEngine::action()
 {
 	if (id1.empty()) return;
 	const size_t nBodies = scene->bodies->size();
-	bool changed = makeConstants();
+	bool         changed = makeConstants();
 	if (nBodies != layoutBodies or id1.size() != layoutBonds or chunks.empty()) {
 		layout(nBodies);
 		changed = true;
@@ -383,7 +399,7 @@ long ParallelBondEngine::adopt(bool all)
 		shared_ptr<Interaction> I;
 		int                     roleIndex;
 	};
-	std::vector<Taken>                 taken;
+	std::vector<Taken>                     taken;
 	std::map<const ParallelBondRole*, int> index;
 	for (size_t r = 0; r < roleTable.size(); r++)
 		index[roleTable[r].get()] = int(r);

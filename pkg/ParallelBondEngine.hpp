@@ -40,10 +40,10 @@ class ParallelBondEngine : public GlobalEngine {
 	std::vector<RoleConstants> constants;
 	std::vector<Chunk>         chunks;
 	std::vector<Vector3r>      chunkForce, chunkTorque;
-	std::vector<int>           local1, local2;              // per bond: its particles' indices in its chunk's buffer
-	std::vector<size_t>        scatterStart, scatterIndex;  // per particle: its buffer entries, in chunk order
+	std::vector<int>           local1, local2;             // per bond: its particles' indices in its chunk's buffer
+	std::vector<size_t>        scatterStart, scatterIndex; // per particle: its buffer entries, in chunk order
 	size_t                     layoutBodies = 0, layoutBonds = 0;
-	Real                       checkedDt    = -1; // O.dt of the last step, to notice a user's change
+	Real                       checkedDt        = -1; // O.dt of the last step, to notice a user's change
 	bool                       needOrientations = false;
 	long                       removed          = 0;
 
@@ -62,10 +62,10 @@ class ParallelBondEngine : public GlobalEngine {
 	void       compact();
 
 public:
-	void               action() override;
-	long               adopt(bool all);
-	long               size() const { return long(id1.size()) - removed; }
-	long               countIntact() const;
+	void                action() override;
+	long                adopt(bool all);
+	long                size() const { return long(id1.size()) - removed; }
+	long                countIntact() const;
 	boost::python::list pyRoles() const;
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ParallelBondEngine,GlobalEngine,
@@ -74,7 +74,7 @@ public:
 		"the same kinematics, forces, moments, failure criterion (Eq. 10), crack-face contact after a break, break record and energy terms; the shared parameters stay in the :yref:`ParallelBondRole` objects.\n\n"
 		"Put it after :yref:`ForceResetter` and call :yref:`adopt<ParallelBondEngine.adopt>` once the bonds exist (e.g. made by ``LatticeBuilder``): the intact bonds move from :yref:`O.interactions<Omega.interactions>` into the engine. "
 		"Bonds between particles a collider could bring into contact (both :yref:`bounded<Body.bounded>`, with compatible :yref:`groupMask<Body.groupMask>`) stay in the interaction container unless ``all=True``, so that a collider in the scene does not create a second interaction beside a bond. "
-		"Particle rotations are read only where a role has :yref:`moments<ParallelBondRole.moments>`. "
+		"Particle orientations are read only where a role has :yref:`moments<ParallelBondRole.moments>`. "
 		"The bonds are summed in a fixed number of chunks in a fixed order, so that a run gives the same result with any number of OpenMP threads; :yref:`O.dt<Omega.dt>` above the bonds' stable step is reduced, with a warning (:yref:`limitDt<ParallelBondEngine.limitDt>`). A broken bond is a frictional contact while its particles touch and is dropped afterwards; periodic scenes are not supported.",
 		((bool,recordBreaks,false,,"Record every break in :yref:`breaks<ParallelBondEngine.breaks>`; nothing is recorded otherwise."))
 		((shared_ptr<ParallelBondBreakRecord>,breaks,new ParallelBondBreakRecord,,"The break record (may be shared with the law functor)."))

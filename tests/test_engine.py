@@ -101,3 +101,17 @@ def test_save_and_resume_with_the_engine(tmp_path):
     O.run(16000, True)
     assert len(O.engines[1].breaks) == ref_breaks > 0
     assert np.abs(np.array([tuple(b.state.pos) for b in O.bodies]) - ref).max() < 1e-15
+
+
+def test_vtk_output_has_every_bond_with_its_role(tmp_path):
+    prefix = str(tmp_path / "v")
+    p = dcb.params("paper", layers=2, model_width=2 * D, length=0.03, a0=0.01, rate=1.0, vtk=prefix, vtk_interval=5)
+    t = dcb.DCB(p)
+    O.run(6, True)
+    text = open(prefix + "-bonds-00000000.vtk").read().split("\n")
+    lines = next(int(s.split()[1]) for s in text if s.startswith("LINES"))
+    assert lines == len(t.engine) == t.lam.n_bonds
+    at = text.index("SCALARS role int 1")
+    roles = {int(v) for v in text[at + 2:at + 2 + lines]}
+    assert roles == {r.id for r in t.engine.roles}
+    assert (tmp_path / "v-spheres-00000000.vtk").exists()

@@ -10,11 +10,11 @@ from yade import O
 from yade.wrapper import PyRunner
 
 from delam import dcb, packing
+from delam.dcb import QUASI_STATIC_RATIO
 from delam.packing import Interface, Ply
 
 D = 1.08e-3 / 2  # particle diameter of the paper's DCB with 3 layers per arm
 SMALL = dict(layers=2, model_width=2 * D, length=0.03, a0=0.01)
-QUASI_STATIC_RATIO = 0.05  # largest kinetic / strain energy before the first break for a peak within 2%
 
 
 class WorkMeter:

@@ -53,16 +53,22 @@ class DCBParams:
     vtk_interval: int = 20000
 
 
+#: Largest ratio of the free particles' kinetic energy to the strain energy before the first break
+#: for which the peak load stays within 2% of a slower run (tests/test_stability.py checks it).
+QUASI_STATIC_RATIO = 0.05
+
 #: Named presets: ``paper`` is the paper's setup. ``fast`` keeps the paper's material, layers and
 #: interface on a shorter specimen (L = 100 mm, a0 = 30 mm: its arms' first bending period is
 #: 0.36 ms instead of 1 ms) sliced to two rows of particles, opened at 1 m/s with local damping
-#: 0.2 (about 19 bending periods over the run: quasi-static) and the tip-energy correction: a
-#: real DCB against LEFM in minutes (doc/tutorial.md).
+#: 0.2 (about 19 bending periods over the run) and the tip-energy correction: a real DCB against
+#: LEFM in about 2.5 minutes. ``accurate`` is the same at 0.3 m/s. Their errors against a converged
+#: run and against LEFM are in the README (scripts/bench_accuracy.py).
 PRESETS = {
     "paper": {},
     "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, rate=1.0, damping=0.2,
-                 tip_correction=True),
+                 dt_safety=0.9, tip_correction=True),
 }
+PRESETS["accurate"] = dict(PRESETS["fast"], rate=0.3)
 
 
 def params(preset="paper", **overrides):
@@ -192,6 +198,20 @@ class DCB:
         """Kinetic energy of all particles [J]."""
         return utils.kineticEnergy()
 
+    def kinetic_ratio(self, table):
+        """Largest kinetic energy of the particles (less the load points' own motion) over the
+        strain energy 1/2 P delta of the model (P the running median), over the loading from 30% of
+        the displacement of the first break up to it: below QUASI_STATIC_RATIO the loading is
+        quasi-static."""
+        moved = getattr(self, "loaded", self.upper + self.lower)
+        own = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel[2] ** 2 for i in moved)
+        disp, broken = table[:, 0] * 1e-3, table[:, 4] + table[:, 5]
+        load = self.smoothed(table[:, 1]) / self.scale
+        before = broken == 0
+        first = disp[before].max() if np.any(before) else 0.0
+        sel = before & (disp >= 0.3 * first) & (load * disp > 0)
+        return float(np.max((table[sel, 6] - own) / (0.5 * load[sel] * disp[sel]))) if np.any(sel) else math.nan
+
     def _add_vtk(self):
         from yade import export
         from yade.wrapper import PyRunner
@@ -209,7 +229,7 @@ class DCB:
             self._vtk.exportInteractions(what=dict(role="i.phys.role.id if i.phys.bonded else 0",
                                                    bonded="int(i.phys.bonded)", force="i.phys.normalForce.norm()"))
         if self.engine is not None:
-            vtk.write_bonds(self.engine, f"{self.p.vtk}bonds.{self._vtk_count:05d}.vtk")
+            vtk.write_bonds(self.engine, f"{self.p.vtk}-bonds-{self._vtk_count:08d}.vtk")  # yade.export's naming
         self._vtk_count += 1
 
     def _static_opening(self, skip=()):
@@ -293,7 +313,8 @@ class DCB:
         return dict(peak_load=p_peak, peak_displacement=d_peak, peak_load_error=p_peak / p_c - 1,
                     peak_displacement_error=d_peak / (d_c * 1e3) - 1, stiffness=stiff,
                     stiffness_error=stiff / (cbt.initial_stiffness / 1e3) - 1, propagation_rms=rms,
-                    wall=wall, steps=O.iter, particles=self.lam.n_particles, bonds=self.lam.n_bonds, name=self.name)
+                    kinetic_ratio=self.kinetic_ratio(table), wall=wall, steps=O.iter,
+                    particles=self.lam.n_particles, bonds=self.lam.n_bonds, name=self.name)
 
     def plot(self, table, path):
         """Write the load-opening and crack-length plots with the LEFM curves to *path* (PNG)."""

@@ -36,7 +36,7 @@ class Recorder:
         a1, a2 = t.crack_lengths()
         n1, n2 = t.broken_counts()
         energy = dict(O.energy.items()) if O.trackEnergy else {}
-        kinetic = t.kinetic_energy() if O.trackEnergy else math.nan
+        kinetic = t.kinetic_energy()
         self.rows.append((t.displacement() * 1e3, t.load(), a1 * 1e3, a2 * 1e3, n1, n2, kinetic,
                           energy.get("bondElastic", math.nan) if O.trackEnergy else math.nan,
                           energy.get("bondFracture", 0.0) if O.trackEnergy else math.nan, O.time, O.iter))
