@@ -139,25 +139,20 @@ def test_one_and_two_threads_give_the_same_run(tmp_path):
 
 
 def test_density_scaling_keeps_the_quasi_static_peak():
-    """Masses x16 (time step x4, a quarter of the steps) at the same opening rate: the peak load stays
-    within 2% of the unscaled run while the kinetic energy stays below 5% of the strain energy up to
-    the first break (the threshold the accuracy map reports: QUASI_STATIC_RATIO)."""
+    """Masses x4 (time step x2, half the steps) at the same opening rate: the peak load stays
+    within 2% of the unscaled run while the kinetic energy stays below QUASI_STATIC_RATIO of the
+    strain energy up to the first break (the ratio the accuracy map reports)."""
     peaks, ratios, steps = [], [], []
-    for scaling in (1.0, 16.0):
-        p = dcb.params("paper", **SMALL, rate=0.5, damping=0.1, target=1.6e-3, interval=50, track_energy=True,
-                       density_scaling=scaling)
+    for scaling in (1.0, 4.0):
+        p = dcb.params("paper", **SMALL, rate=0.5, damping=0.1, target=1.6e-3, interval=50, density_scaling=scaling)
         t = dcb.DCB(p)
         from delam import runner
         rec = runner.Recorder(t, interval=p.interval, quiet=True)
         runner.run()
         table = rec.table
         peaks.append(t.smoothed(table[:, 1]).max())
-        # kinetic energy of the free particles: less the load points' own (constant) motion
-        kinetic = table[:, 6] - sum(0.5 * O.bodies[i].state.mass * t.p.rate ** 2 / 4 for i in t.upper + t.lower)
-        # quasi-static loading up to the first break (each brittle break then sends a burst of waves)
-        loaded = (table[:, 7] > 0.05 * np.nanmax(table[:, 7])) & (table[:, 4] + table[:, 5] == 0)
-        ratios.append(np.max(kinetic[loaded] / table[loaded, 7]))
+        ratios.append(t.kinetic_ratio(table))
         steps.append(O.iter)
-    assert steps[1] < 0.3 * steps[0]
+    assert steps[1] < 0.6 * steps[0]
     assert peaks[1] == pytest.approx(peaks[0], rel=0.02)
     assert max(ratios) < QUASI_STATIC_RATIO, ratios

@@ -54,8 +54,9 @@ class DCBParams:
 
 
 #: Largest ratio of the free particles' kinetic energy to the strain energy before the first break
-#: for which the peak load stays within 2% of a slower run (tests/test_stability.py checks it).
-QUASI_STATIC_RATIO = 0.05
+#: (DCB.kinetic_ratio) for which the peak load stays within 2% of a converged run: the accuracy map
+#: has 0.3-1.1% for runs within 1% and 5% for a run 6-9% off (tests/test_stability.py checks it).
+QUASI_STATIC_RATIO = 0.02
 
 #: Named presets: ``paper`` is the paper's setup. ``fast`` keeps the paper's material, layers and
 #: interface on a shorter specimen (L = 100 mm, a0 = 30 mm: its arms' first bending period is
