@@ -270,10 +270,11 @@ void ParallelBondEngine::action()
 		layout(nBodies);
 		changed = true;
 	}
-	// masses may have changed too when the user changes O.dt
-	if (changed or scene->dt != checkedDt) criticalDt = criticalTimeStep();
+	// masses may have changed too when the user changes O.dt; a break turns a bond into a contact of another stiffness
+	if (changed or stateChanged or scene->dt != checkedDt) criticalDt = criticalTimeStep();
 	limitTimeStep();
-	checkedDt = scene->dt;
+	checkedDt    = scene->dt;
+	stateChanged = false;
 	gather(nBodies);
 	const Real            dt = scene->dt;
 	std::vector<Energies> energies(chunks.size());
@@ -304,7 +305,9 @@ void ParallelBondEngine::action()
 		sum.contactElastic += energies[c].contactElastic;
 		sum.friction += energies[c].friction;
 		removed += dropped[c];
+		stateChanged = stateChanged or dropped[c] > 0;
 	}
+	stateChanged = stateChanged or sum.fracture != 0; // released energy is positive for every break
 	if (scene->trackEnergy) {
 		scene->energy->add(sum.elastic, "bondElastic", elasticIx, /*reset*/ true);
 		scene->energy->add(sum.contactElastic, "contactElastic", contactIx, /*reset*/ true);

@@ -4,6 +4,7 @@
 #include "ParallelBondBreakRecord.hpp"
 #include "ParallelBondRole.hpp"
 #include <core/GlobalEngine.hpp>
+#include <algorithm>
 
 namespace yade {
 
@@ -45,6 +46,7 @@ class ParallelBondEngine : public GlobalEngine {
 	size_t                     layoutBodies = 0, layoutBonds = 0;
 	Real                       checkedDt        = -1; // O.dt of the last step, to notice a user's change
 	bool                       needOrientations = false;
+	bool                       stateChanged     = false; // a bond broke or a contact ended in the last step
 	long                       removed          = 0;
 
 	void       gather(size_t nBodies);
@@ -64,7 +66,7 @@ class ParallelBondEngine : public GlobalEngine {
 public:
 	void                action() override;
 	long                adopt(bool all);
-	long                size() const { return long(id1.size()) - removed; }
+	long                size() const { return long(bonded.size()) - long(std::count(bonded.begin(), bonded.end(), -1)); }
 	long                countIntact() const;
 	boost::python::list pyRoles() const;
 	// clang-format off
