@@ -20,7 +20,6 @@ import json
 import os
 import subprocess
 import sys
-import time
 
 import numpy as np
 from yade import O, utils
@@ -65,15 +64,9 @@ def cohesion_moment(test, pairs):
     O.dt = dt
 
 
-def timed(repeats=3):
-    """Seconds per step: the best of *repeats* runs of STEPS (the machine is shared and noisy)."""
-    O.run(20, True)  # warm-up: first-step allocations
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        O.run(STEPS, True)
-        best = min(best, (time.perf_counter() - t0) / STEPS)
-    return best
+def timed():
+    from delam.runner import seconds_per_step
+    return seconds_per_step(STEPS)
 
 
 def engine_split():

@@ -9,7 +9,6 @@ first column (DCB: bonds in ParallelBondEngine, no collider, no energy bookkeepi
 500 steps; ELS: bounds and contact detection on the two interface layers only).
 """
 import sys
-import time
 
 from yade import O
 from yade.wrapper import Bo1_Sphere_Aabb, InsertionSortCollider
@@ -19,14 +18,8 @@ from delam import dcb, els, runner
 STEPS = int(sys.argv[1]) if len(sys.argv) > 1 else 2000
 
 
-def per_step(repeats=3):
-    O.run(20, True)
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        O.run(STEPS, True)
-        best = min(best, (time.perf_counter() - t0) / STEPS)
-    return best
+def per_step():
+    return runner.seconds_per_step(STEPS)
 
 
 def dcb_scene(**kw):

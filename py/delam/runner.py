@@ -70,6 +70,18 @@ def run():
     return time.time() - t0
 
 
+def seconds_per_step(steps, repeats=3, warmup=20):
+    """Seconds per step of the current scene: the best of *repeats* runs of *steps* steps after
+    *warmup* steps (first-step allocations); the best, because the machines are shared and noisy."""
+    O.run(warmup, True)
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        O.run(steps, True)
+        best = min(best, (time.perf_counter() - t0) / steps)
+    return best
+
+
 def write_breaks(law, path):
     """The break record as CSV (only if breaks were recorded)."""
     return breaks.write_break_record(law, path) if law.recordBreaks else None
