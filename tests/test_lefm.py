@@ -14,12 +14,17 @@ def test_root_rotation():
     assert d1 == pytest.approx(3.84e-3, rel=0.005) and d2 == pytest.approx(0.42 * d1)
 
 
-@pytest.mark.parametrize("theory,stiffness,pc,dc", [("SBT", 5.53, 34.4, 6.23), ("CBT", 4.43, 32.0, 7.22)])
-def test_dcb_table(theory, stiffness, pc, dc):
-    t = lefm.DCB(**DCB, corrected=theory == "CBT")
+def check_table_row(t, stiffness, pc, dc):
+    """Initial stiffness [N/mm], peak load [N] and its displacement [mm] of a reference-table row, to 0.5%."""
     assert t.initial_stiffness / 1e3 == pytest.approx(stiffness, rel=0.005)
     p, d = t.peak
     assert p == pytest.approx(pc, rel=0.005) and d * 1e3 == pytest.approx(dc, rel=0.005)
+
+
+@pytest.mark.parametrize("theory,stiffness,pc,dc", [("SBT", 5.53, 34.4, 6.23), ("CBT", 4.43, 32.0, 7.22)])
+def test_dcb_table(theory, stiffness, pc, dc):
+    t = lefm.DCB(**DCB, corrected=theory == "CBT")
+    check_table_row(t, stiffness, pc, dc)
     assert t.propagation_load(4e-3) == pytest.approx(85.9 / math.sqrt(4.0), rel=0.005)
     a = t.crack_length(9e-3)  # on the branch: the load there is P_c of that crack length
     assert t.critical_load(a) == pytest.approx(t.propagation_load(9e-3), rel=1e-9)
@@ -27,10 +32,7 @@ def test_dcb_table(theory, stiffness, pc, dc):
 
 @pytest.mark.parametrize("theory,stiffness,pc,dc", [("SBT", 12.26, 167.5, 13.67), ("CBT", 10.93, 164.5, 15.05)])
 def test_els_table(theory, stiffness, pc, dc):
-    t = lefm.ELS(**ELS, corrected=theory == "CBT")
-    assert t.initial_stiffness / 1e3 == pytest.approx(stiffness, rel=0.005)
-    p, d = t.peak
-    assert p == pytest.approx(pc, rel=0.005) and d * 1e3 == pytest.approx(dc, rel=0.005)
+    check_table_row(lefm.ELS(**ELS, corrected=theory == "CBT"), stiffness, pc, dc)
 
 
 @pytest.mark.parametrize("theory,pc,dc", [("SBT", 158.0, 12.82), ("CBT", 151.4, 14.14)])
