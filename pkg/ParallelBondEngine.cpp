@@ -395,9 +395,18 @@ long ParallelBondEngine::adopt(bool all)
 {
 	if (not scene) scene = Omega::instance().getScene().get();
 	if (scene->isPeriodic) throw std::invalid_argument("ParallelBondEngine.adopt: periodic scenes are not supported");
-	bool collider = false;
+	// a pair the scene's collider could find stays an interaction: the engine must not own it twice
+	Collider* collider = nullptr;
 	for (const auto& e : scene->engines)
-		collider = collider or bool(dynamic_cast<Collider*>(e.get()));
+		if (not collider) collider = dynamic_cast<Collider*>(e.get());
+	auto visible = [&](const Body* b1, const Body* b2) {
+		if (not collider or all or not b1->isBounded() or not b2->isBounded()) return false;
+#ifdef YADE_MPI
+		return collider->mayCollide(b1, b2, scene->subdomain);
+#else
+		return collider->mayCollide(b1, b2);
+#endif
+	};
 	struct Taken {
 		shared_ptr<Interaction> I;
 		int                     roleIndex;
@@ -413,7 +422,7 @@ long ParallelBondEngine::adopt(bool all)
 		if (not phys or not geom or not phys->bonded or not phys->role) continue;
 		const Body* b1 = Body::byId(I->getId1(), scene).get();
 		const Body* b2 = Body::byId(I->getId2(), scene).get();
-		if (collider and not all and b1->isBounded() and b2->isBounded() and b1->maskCompatible(b2->groupMask)) continue;
+		if (visible(b1, b2)) continue;
 		auto found = index.find(phys->role.get());
 		if (found == index.end()) {
 			found = index.emplace(phys->role.get(), int(roleTable.size())).first;

@@ -6,14 +6,14 @@ On the ``fast`` DCB (and the ``fast`` ELS for crack-face contact), one thread, b
 of *steps* steps each (the machine is noisy). Prints a markdown table and writes
 bench_switches.md in the working directory. What the scene builders choose by themselves is the
 first column (DCB: bonds in ParallelBondEngine, no collider, no energy bookkeeping, recorder every
-500 steps; ELS: bounds and contact detection on the two interface layers only).
+500 steps; ELS: contact detection across the interface over the pre-crack and 5 mm beyond).
 """
 import sys
 
 from yade import O
 from yade.wrapper import Bo1_Sphere_Aabb, InsertionSortCollider
 
-from delam import dcb, els, runner
+from delam import dcb, els, engines, runner
 
 STEPS = int(sys.argv[1]) if len(sys.argv) > 1 else 2000
 
@@ -50,16 +50,17 @@ def recorder(interval):
     return make
 
 
-def els_scene(all_bounded=False, verlet=None):
+def els_scene(whole_layers=False, verlet=None):
+    """The fast ELS; *whole_layers*: contact detection on the whole interface layers, pairs
+    inside an arm included (the bonds the collider could see stay in the InteractionLoop)."""
     def make():
-        els.ELS(els.params("ELS", "fast"))
-        if all_bounded:
-            for b in O.bodies:
-                b.bounded = True
-        if verlet is not None:
-            for e in O.engines:
-                if isinstance(e, InsertionSortCollider):
-                    e.verletDist = verlet
+        margin = els.params("ELS", "fast").length if whole_layers else 5e-3
+        t = els.ELS(els.params("ELS", "fast", contact_margin=margin, fast_bonds=False))
+        for e in O.engines:
+            if isinstance(e, InsertionSortCollider):
+                e.avoidSelfInteractionMask = 0 if whole_layers else e.avoidSelfInteractionMask
+                e.verletDist = e.verletDist if verlet is None else verlet
+        engines.fast_bonds(t.lam.law)
     return make
 
 
@@ -70,8 +71,8 @@ SWITCHES = [
     ("energy bookkeeping: off / O.trackEnergy", dcb_scene, energy_on),
     ("Python recorder: every 500 steps / every 50 steps", recorder(500), recorder(50)),
     ("Python recorder: every 500 steps / every 5 steps", recorder(500), recorder(5)),
-    ("ELS crack faces: interface layers / all particles in contact detection", els_scene(),
-     els_scene(all_bounded=True)),
+    ("ELS contact detection: crack faces across the interface / whole interface layers", els_scene(),
+     els_scene(whole_layers=True)),
     ("ELS detection: verletDist 0.1 d / 0 (every step)", els_scene(), els_scene(verlet=0.0)),
 ]
 

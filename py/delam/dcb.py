@@ -267,6 +267,47 @@ class DCB:
             out.append((bond, g, 0.5 * area * (role.kn * dn * dn + role.ks * ds * ds)))
         return out
 
+    def static_crack_growth(self, breaks=100, until=None):
+        """Quasi-static crack growth of the brittle lattice by sequential linear statics: solve,
+        find the interface bond that fails first (G_I/G_IC + G_II/G_IIC = 1 at the lowest load
+        scale, Eq. 10), remove it, repeat *breaks* times. No inertia and no crack-face contact:
+        the limit a DEM run approaches as its rate goes to zero, where faces do not press.
+        It stops after *breaks* breaks, when the critical displacement passes *until* [m] (the
+        target if None), or when no interface bond is left.
+
+        Returns an array of rows (load-point displacement [mm], load [N], x of the broken bond
+        [mm from the load line], 1 for a primary bond, 0 for a softening bond) at each critical
+        state; under displacement control the curve is their running maximum of displacement."""
+        from delam import statics
+        bonds = [b for b in statics.intact_bonds() if b.role.name.startswith(("primary", "softening"))]
+        pos = np.array([O.bodies[i].state.pos for i in range(len(O.bodies))])
+        id1, id2 = np.array([b.id1 for b in bonds]), np.array([b.id2 for b in bonds])
+        n, cp = np.array([b.normal for b in bonds]), np.array([b.contact_point for b in bonds])
+        kn, ks = np.array([b.role.kn for b in bonds]), np.array([b.role.ks for b in bonds])
+        gic, giic = np.array([b.role.GIc for b in bonds]), np.array([b.role.GIIc for b in bonds])
+        primary = np.array([b.role.name.startswith("primary") for b in bonds])
+        k = statics.stiffness_matrix()
+        alive, rows = np.ones(len(bonds), bool), []
+        until = (self.p.target if until is None else until) * 1e3  # mm, as the unit opening
+        for _ in range(min(breaks, len(bonds))):
+            held, u = np.zeros(k.shape[0], bool), np.zeros(k.shape[0])
+            self._static_bcs(held, u)
+            f = k @ statics.solve(k, held, u)
+            load, u = self._static_load(f), u.reshape(-1, 6)
+            du = (u[id2, :3] + np.cross(u[id2, 3:], cp - pos[id2])
+                  - u[id1, :3] - np.cross(u[id1, 3:], cp - pos[id1]))
+            dn = np.einsum("ij,ij->i", du, n)
+            ds2 = np.einsum("ij,ij->i", du, du) - dn * dn
+            g = np.where(alive, kn * np.maximum(dn, 0) ** 2 / (2 * gic) + ks * ds2 / (2 * giic), 0.0)
+            j = int(np.argmax(g))
+            scale = 1 / math.sqrt(g[j]) if g[j] > 0 else math.inf  # g grows with the square of the load
+            if scale > until:
+                break
+            rows.append((scale, load * scale, (cp[j, 0] - self.x_load) * 1e3, float(primary[j])))
+            alive[j] = False
+            k = k - statics.assemble([bonds[j]])
+        return np.array(rows)
+
     def static_first_break_load(self):
         """Load [N] at which the first interface bond fails under quasi-static opening, all bonds
         intact until then, by linear statics of the lattice (``delam.statics``)."""

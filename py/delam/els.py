@@ -3,8 +3,8 @@
 Both clamp the uncracked end (all particles with x >= length - clamp held) and load the first
 column of particles at the cracked end (x <= d) along z, free in x, y and rotation:
 ELS pushes both arms down together, FRMM pulls the upper arm up and leaves the lower arm free.
-The crack faces may touch and slide: the particles of the two interface layers get bounds, a
-collider finds their contacts, and a broken bond or a new contact is a frictional crack-face
+The crack faces may touch and slide: the particles of the two interface layers over the
+pre-crack (and ``contact_margin`` beyond it) get bounds, a collider finds their contacts, and a broken bond or a new contact is a frictional crack-face
 contact (``Law2_ScGeom_ParallelBondPhys_Brittle``). The load-point displacement is that of the
 loaded particles, the load the force on them, scaled to the specimen's width.
 
@@ -20,7 +20,7 @@ import numpy as np
 from yade import O
 from yade.wrapper import Bo1_Sphere_Aabb, InsertionSortCollider
 
-from delam import dcb, lefm
+from delam import dcb, lefm, packing
 
 ELS_STRENGTH = 48e6  # Pa, the paper's interfacial strength: k = tau^2 / (2 G_IIC) (Eq. 9)
 
@@ -46,14 +46,17 @@ class ELSParams(dcb.DCBParams):
     rate: float = 0.5
     damping: float = 0.3
     target: float = 20e-3
+    contact_margin: float = 5e-3   # m, contact detection this far beyond the pre-crack front
 
 
 PRESETS = {
     "paper": dict(rate=0.1 / 60, damping=0.0),
-    "fast": dict(model_width=2 * 0.5083e-3, rate=0.5, damping=0.3),
+    "fast": dict(model_width=2 * 0.5083e-3, rate=0.2, damping=0.3, target=17e-3),
 }
 #: FRMM (section 6): ELS material, a0 = 45 mm, G_c = G_IC = G_IIC, bond strength 48 MPa, A = 1, B = 2.
-FRMM_DEFAULTS = dict(a0=0.045, A=1.0, B=2.0, target=18e-3)
+#: The tip-energy correction is on for FRMM, off for ELS (see the module docstring).
+FRMM_DEFAULTS = dict(a0=0.045, A=1.0, B=2.0, target=15e-3)
+FRMM_FAST = dict(tip_correction=True)
 
 
 def params(test="ELS", preset="fast", **overrides):
@@ -62,7 +65,8 @@ def params(test="ELS", preset="fast", **overrides):
         raise ValueError(f"preset must be one of {sorted(PRESETS)}, got {preset!r}")
     if test not in ("ELS", "FRMM"):
         raise ValueError(f"test must be 'ELS' or 'FRMM', got {test!r}")
-    base = {**(FRMM_DEFAULTS if test == "FRMM" else {}), **PRESETS[preset]}
+    base = {**(FRMM_DEFAULTS if test == "FRMM" else {}), **PRESETS[preset],
+            **(FRMM_FAST if test == "FRMM" and preset == "fast" else {})}
     return replace(ELSParams(), **{**base, **overrides})
 
 
@@ -73,6 +77,11 @@ class ELS(dcb.DCB):
     displacement_name = "load-point displacement"
     loaded_arms = ("upper", "lower")
     direction = -1.0
+
+    def __init__(self, p):
+        if not (isinstance(p.contact_margin, (int, float)) and 0 <= p.contact_margin < math.inf):
+            raise ValueError(f"contact_margin must be a length >= 0 [m], got {p.contact_margin!r}")
+        super().__init__(p)
 
     def _groups(self):
         p = self.p
@@ -93,12 +102,18 @@ class ELS(dcb.DCB):
         for i in self.loaded:
             O.bodies[i].state.blockedDOFs = "z"
             O.bodies[i].state.vel = (0, 0, self.direction * self.p.rate)
-        # crack faces: only the two interface layers take part in contact detection
-        layers = self.p.layers
+        # Crack faces: only the two interface layers over the pre-crack and contact_margin beyond
+        # it take part in contact detection, and pairs inside one arm are skipped (same groupMask,
+        # avoidSelfInteractionMask), so the engine keeps every bond but the few across that zone.
+        # Faces that open later behind the front touch their former bond partners (the engine's
+        # crack-face contact): their slip stays well under a particle spacing.
+        layers, x_end = self.p.layers, self.x_load + self.p.a0 + self.p.contact_margin
         z_lo, z_hi = (layers - 1) * self.d, (layers + 1) * self.d
         for b in O.bodies:
-            b.bounded = z_lo < b.state.pos[2] < z_hi
-        O.engines = O.engines[:1] + [InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * self.d)] + O.engines[1:]
+            b.bounded = z_lo < b.state.pos[2] < z_hi and b.state.pos[0] < x_end
+        collider = InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.1 * self.d,
+                                         avoidSelfInteractionMask=packing.MASK_ALL)
+        O.engines = O.engines[:1] + [collider] + O.engines[1:]
 
     def _static_bcs(self, held, u):
         for i in self.lam.groups["clamp"]:

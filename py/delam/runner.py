@@ -87,18 +87,19 @@ def write_breaks(law, path):
     return breaks.write_break_record(law, path) if law.recordBreaks else None
 
 
-def params_from_table(params_class, make, default_preset="fast", out="run"):
+def params_from_table(params_class, make, default_preset="fast", out="run", extra=None):
     """Parameters of a test script from a yade-batch table line (or the defaults).
 
     Every field of the dataclass *params_class* can be a column, plus ``PRESET`` and ``OUT``
-    (the output prefix). *make(preset, **overrides)* builds the parameters. Returns
+    (the output prefix) and the columns of *extra* (name: default, read afterwards from
+    ``yade.params.table``). *make(preset, **overrides)* builds the parameters. Returns
     (params, output prefix)."""
     from dataclasses import fields
     from yade import utils
     names = [f.name for f in fields(params_class)]
     unset = -1  # a value no field takes: marks the columns the table did not give
     table = dict(PRESET=default_preset, OUT=out, **{n: unset for n in names})
-    utils.readParamsFromTable(noTableOk=True, **table)
+    utils.readParamsFromTable(noTableOk=True, **table, **(extra or {}))
     from yade.params import table as given
     chosen = {n: getattr(given, n) for n in names if getattr(given, n) is not unset}
     return make(given.PRESET, **chosen), given.OUT

@@ -44,37 +44,47 @@ def _skew(v):
     return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
+def bond_matrix(bond):
+    """(DOF indices, 12 x 12 stiffness matrix) of one ``Bond`` [N/m, N, N m]."""
+    eye = np.eye(3)
+    role = bond.role
+    p1, p2 = np.array(O.bodies[bond.id1].state.pos), np.array(O.bodies[bond.id2].state.pos)
+    n, cp = bond.normal, bond.contact_point
+    rb = role.radiusMultiplier * min(bond.r1, bond.r2)
+    area = math.pi * rb * rb
+    nn = np.outer(n, n)
+    spring = role.kn * area * nn + role.ks * area * (eye - nn)
+    # relative displacement at the contact point: u2 + th2 x b2 - u1 - th1 x b1
+    b = np.hstack([-eye, _skew(cp - p1), eye, -_skew(cp - p2)])
+    k = b.T @ spring @ b
+    if role.moments:
+        inertia = 0.25 * area * rb * rb
+        rot = role.kn * inertia * (eye - nn) + role.ks * 2 * inertia * nn
+        br = np.hstack([np.zeros((3, 3)), -eye, np.zeros((3, 3)), eye])
+        k += br.T @ rot @ br
+    return np.r_[6 * bond.id1:6 * bond.id1 + 6, 6 * bond.id2:6 * bond.id2 + 6], k
+
+
+def assemble(bonds, sign=1.0):
+    """Sparse 6N x 6N matrix of the *bonds* (``Bond``), times *sign*."""
+    rows, cols, vals = [], [], []
+    for bond in bonds:
+        dofs, k = bond_matrix(bond)
+        rows.append(np.repeat(dofs, 12))
+        cols.append(np.tile(dofs, 12))
+        vals.append(sign * k.ravel())
+    n_dof = 6 * len(O.bodies)
+    if not vals:
+        return coo_matrix((n_dof, n_dof)).tocsr()
+    return coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(n_dof, n_dof)).tocsr()
+
+
 def stiffness_matrix(skip=()):
     """Sparse 6N x 6N stiffness matrix of the intact bonds [N/m, N, N m], leaving out the
     bonds between the particle pairs in *skip*."""
-    rows, cols, vals = [], [], []
-    eye = np.eye(3)
     skip = {tuple(sorted(pair)) for pair in skip}
-    for bond in intact_bonds():
-        if skip and tuple(sorted((bond.id1, bond.id2))) in skip:
-            continue
-        role = bond.role
-        p1, p2 = np.array(O.bodies[bond.id1].state.pos), np.array(O.bodies[bond.id2].state.pos)
-        n, cp = bond.normal, bond.contact_point
-        rb = role.radiusMultiplier * min(bond.r1, bond.r2)
-        area = math.pi * rb * rb
-        nn = np.outer(n, n)
-        spring = role.kn * area * nn + role.ks * area * (eye - nn)
-        # relative displacement at the contact point: u2 + th2 x b2 - u1 - th1 x b1
-        b = np.hstack([-eye, _skew(cp - p1), eye, -_skew(cp - p2)])
-        k = b.T @ spring @ b
-        if role.moments:
-            inertia = 0.25 * area * rb * rb
-            rot = role.kn * inertia * (eye - nn) + role.ks * 2 * inertia * nn
-            br = np.hstack([np.zeros((3, 3)), -eye, np.zeros((3, 3)), eye])
-            k += br.T @ rot @ br
-        dofs = np.r_[6 * bond.id1:6 * bond.id1 + 6, 6 * bond.id2:6 * bond.id2 + 6]
-        rows.append(np.repeat(dofs, 12))
-        cols.append(np.tile(dofs, 12))
-        vals.append(k.ravel())
-    n_dof = 6 * len(O.bodies)
-    return coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(n_dof, n_dof)).tocsr()
+    return assemble(b for b in intact_bonds() if not (skip and tuple(sorted((b.id1, b.id2))) in skip))
 
 
 def solve(k, held, u, f=None):

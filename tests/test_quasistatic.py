@@ -1,0 +1,44 @@
+"""Quasi-static crack growth of the lattice (sequential linear statics) against LEFM.
+
+These check the lattice itself, without inertia: calibration, strength (Eq. 9), energy split
+and the tip-energy correction together. A 20% error in the interface energies moves every
+load here by about 9.5%, beyond each tolerance."""
+import numpy as np
+import pytest
+
+from delam import dcb, els, quasistatic
+
+
+def test_dcb_quasi_static_growth_follows_cbt():
+    """The fast DCB lattice (3 layers, seven-bond, tip correction): the first primary bond breaks
+    at the CBT peak load and the propagation branch follows CBT's."""
+    t = dcb.DCB(dcb.params("fast"))
+    rows = t.static_crack_growth(breaks=400, until=5e-3)
+    s = quasistatic.summary(t, rows)
+    assert s["first_primary_error"] == pytest.approx(0, abs=0.03)
+    assert s["peak_load_error"] == pytest.approx(0, abs=0.03)
+    assert s["propagation_rms"] < 0.05
+    # the crack advances: primary bonds keep breaking further from the load line
+    x = rows[rows[:, 3] == 1, 2]
+    assert x.max() > t.p.a0 * 1e3 + 5
+
+
+@pytest.mark.parametrize("test,cls,tol", [("ELS", els.ELS, 0.03), ("FRMM", els.FRMM, 0.05)])
+def test_full_size_els_frmm_initiation(test, cls, tol):
+    """Full-size ELS and FRMM slices with their fast presets' interface (ELS as is, FRMM with
+    the tip correction): the first primary bond fails at the CBT peak load, and the peak stays
+    within the 10% the paper's comparison needs."""
+    t = cls(els.params(test, "fast"))
+    p_c, d_c = t.theory["CBT"].peak
+    rows = t.static_crack_growth(breaks=120, until=1.05 * d_c)
+    s = quasistatic.summary(t, rows)
+    assert s["first_primary_error"] == pytest.approx(0, abs=tol)
+    assert s["peak_load_error"] == pytest.approx(0, abs=0.10)
+
+
+def test_displacement_control_path():
+    """Critical states that do not open further than an earlier one are unstable breaks: the
+    displacement-control curve keeps only the states that set a new largest displacement."""
+    rows = np.array([[1.0, 10, 0, 0], [0.9, 9, 0, 0], [1.2, 11, 0, 1], [1.1, 9, 0, 1], [1.5, 8, 0, 1]])
+    d, p = quasistatic.displacement_control(rows)
+    assert d.tolist() == [1.0, 1.2, 1.5] and p.tolist() == [10, 11, 8]
