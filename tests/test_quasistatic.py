@@ -39,6 +39,7 @@ def test_full_size_els_frmm_initiation(test, cls, tol):
 def test_displacement_control_path():
     """Critical states that do not open further than an earlier one are unstable breaks: the
     displacement-control curve keeps only the states that set a new largest displacement."""
-    rows = np.array([[1.0, 10, 0, 0], [0.9, 9, 0, 0], [1.2, 11, 0, 1], [1.1, 9, 0, 1], [1.5, 8, 0, 1]])
+    rows = np.array([[1.0, 10, 0, 0, 0, 0], [0.9, 9, 0, 0, 0, 0], [1.2, 11, 0, 1, 0, 0], [1.1, 9, 0, 1, 0, 0],
+                     [1.5, 8, 0, 1, 0, 0]])
     d, p = quasistatic.displacement_control(rows)
     assert d.tolist() == [1.0, 1.2, 1.5] and p.tolist() == [10, 11, 8]

@@ -276,8 +276,9 @@ class DCB:
         target if None), or when no interface bond is left.
 
         Returns an array of rows (load-point displacement [mm], load [N], x of the broken bond
-        [mm from the load line], 1 for a primary bond, 0 for a softening bond) at each critical
-        state; under displacement control the curve is their running maximum of displacement."""
+        [mm from the load line], 1 for a primary bond, 0 for a softening bond, its G_I and G_II
+        [J/m^2]) at each critical state; ``delam.quasistatic`` makes the curve under
+        displacement control."""
         from delam import statics
         bonds = [b for b in statics.intact_bonds() if b.role.name.startswith(("primary", "softening"))]
         pos = np.array([O.bodies[i].state.pos for i in range(len(O.bodies))])
@@ -303,7 +304,8 @@ class DCB:
             scale = 1 / math.sqrt(g[j]) if g[j] > 0 else math.inf  # g grows with the square of the load
             if scale > until:
                 break
-            rows.append((scale, load * scale, (cp[j, 0] - self.x_load) * 1e3, float(primary[j])))
+            gI, gII = 0.5 * kn[j] * (max(dn[j], 0) * scale) ** 2, 0.5 * ks[j] * ds2[j] * scale ** 2
+            rows.append((scale, load * scale, (cp[j, 0] - self.x_load) * 1e3, float(primary[j]), gI, gII))
             alive[j] = False
             k = k - statics.assemble([bonds[j]])
         return np.array(rows)

@@ -4,14 +4,21 @@ Both clamp the uncracked end (all particles with x >= length - clamp held) and l
 column of particles at the cracked end (x <= d) along z, free in x, y and rotation:
 ELS pushes both arms down together, FRMM pulls the upper arm up and leaves the lower arm free.
 The crack faces may touch and slide: the particles of the two interface layers over the
-pre-crack (and ``contact_margin`` beyond it) get bounds, a collider finds their contacts, and a broken bond or a new contact is a frictional crack-face
-contact (``Law2_ScGeom_ParallelBondPhys_Brittle``). The load-point displacement is that of the
+pre-crack (and ``contact_margin`` beyond it) get bounds, a collider finds their contacts, and a
+broken bond or a new contact is a frictional crack-face contact (Coulomb friction of the
+``ParallelBondPhys``). The load-point displacement is that of the
 loaded particles, the load the force on them, scaled to the specimen's width.
 
-Rates: the paper quotes 0.1 m/min for the ELS; the free length is 105 mm, whose first
-bending period is about 5 ms, so any opening rate below about 0.5 m/s reaches the peak
-(15 mm) after more than 5 periods. The ``fast`` presets use 0.5 m/s with local damping 0.3;
-check the ratio of kinetic to elastic energy with ``track_energy=True``.
+Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 steps). The ``fast``
+presets use 0.2 m/s with local damping 0.3: on the full-size ELS slice with unbreakable bonds, the
+load over the first 1.75 mm stays within 1.5% of the lattice's statics on average (it oscillates
+by +-4%), where 0.5 m/s was 4% stiffer at 1 mm, 7% at 4.5 mm and 15% at 9 mm.
+
+Tip-energy correction (``tip_correction``): on for FRMM, off for ELS. The quasi-static crack growth
+of the full-size slices (``DCB.static_crack_growth``) puts the first primary-bond break of the ELS
+at the CBT peak load without it (-0.1%; -7.1% with it: in mode II the softening bonds ahead of the
+tip break first, so the cell the correction measures is not the one that releases the crack),
+and that of the FRMM 15.5% above CBT without it and 3.5% with it.
 """
 import math
 from dataclasses import dataclass, replace

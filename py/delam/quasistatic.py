@@ -22,7 +22,8 @@ def displacement_control(rows):
 
 def summary(test, rows):
     """Peak load and displacement against CBT, and the RMS deviation from the CBT propagation
-    branch for displacements from 1.3 x that at the peak, of ``static_crack_growth`` rows."""
+    branch for displacements from 1.3 x that at the peak, and the mode mixity sum G_I / sum G_II
+    of the broken bonds, of ``static_crack_growth`` rows."""
     disp, load = displacement_control(rows)
     k = int(np.argmax(load))
     cbt = test.theory["CBT"]
@@ -32,7 +33,8 @@ def summary(test, rows):
     ok = np.isfinite(ref)
     rms = math.sqrt(np.mean((load[prop][ok] / ref[ok] - 1) ** 2)) if np.any(ok) else math.nan
     first = rows[np.argmax(rows[:, 3] == 1)] if np.any(rows[:, 3] == 1) else [math.nan] * 4
-    return dict(peak_load=load[k], peak_displacement=disp[k], peak_load_error=load[k] / p_c - 1,
+    mixity = rows[:, 4].sum() / rows[:, 5].sum() if rows[:, 5].sum() > 0 else math.inf
+    return dict(mode_mixity=mixity, peak_load=load[k], peak_displacement=disp[k], peak_load_error=load[k] / p_c - 1,
                 peak_displacement_error=disp[k] / (d_c * 1e3) - 1, first_primary_load=first[1],
                 first_primary_error=first[1] / p_c - 1, propagation_rms=rms, breaks=len(rows),
                 crack_tip=rows[:, 2][rows[:, 3] == 1].max() if np.any(rows[:, 3] == 1) else math.nan)
@@ -43,14 +45,16 @@ def summary_line(test, s, wall):
     return (f"{test.name} quasi-static lattice: peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% "
             f"displacement), first primary break at {100 * s['first_primary_error']:+.1f}% of the CBT peak, "
-            f"propagation RMS {100 * s['propagation_rms']:.1f}%, {s['breaks']} breaks, wall {wall:.0f} s, "
+            f"propagation RMS {100 * s['propagation_rms']:.1f}%, G_I/G_II of the broken bonds "
+            f"{s['mode_mixity']:.2f}, {s['breaks']} breaks, wall {wall:.0f} s, "
             f"{test.lam.n_particles} particles, {test.lam.n_bonds} bonds")
 
 
 def write_csv(rows, path):
-    """The critical states: displacement [mm], load [N], x of the broken bond [mm], primary [1/0]."""
+    """The critical states: displacement [mm], load [N], x of the broken bond [mm], primary [1/0],
+    its G_I and G_II [J/m^2]."""
     np.savetxt(path, rows, delimiter=",", fmt="%.6g", comments="",
-               header="displacement[mm],load[N],broken_bond_x[mm],primary[-]")
+               header="displacement[mm],load[N],broken_bond_x[mm],primary[-],GI[J/m^2],GII[J/m^2]")
 
 
 def plot(test, rows, path, dynamic=None):
