@@ -1,9 +1,10 @@
 """Double cantilever beam (mode I, ASTM D5528 / ISO 15024) with the parallel-bond interface.
 
 Coordinates as in ``delam.packing``: x from the loaded end, the pre-crack from the load line
-(the centroid of the loaded particles' x) to a0. Boundary conditions: the particles of the
-first column of each arm (x <= d, all layers) move apart along z at the opening rate (half
-each), free in x, y and in rotation, like the hinges of the standard; nothing else is held.
+(the loaded particles' x, d/4) to a0. Boundary conditions: the load line of each arm (the
+first particle of every even row, all layers: one x) moves apart along z at the opening rate
+(half each), free in x, y and in rotation, so that the arm's end section turns about it like
+the standard's hinge; nothing else is held.
 The load P is the force those particles transmit, the displacement the opening of the two
 load points (total of both arms). A model narrower than the specimen (``model_width``) is a
 slice of it: its forces are scaled by width / model_width.
@@ -111,7 +112,7 @@ class DCB:
         self.d = self.h / p.layers
         model_width = p.model_width or p.width
         nx, ny = packing.grid_size(p.length, model_width, self.d)
-        self.x_load = self.d / 2 if ny > 1 else self.d / 4
+        self.x_load = self.d / 4  # the load line: the first particle of each even row (see _groups)
         O.reset()
         self.lam = packing.generate(
             p.length, model_width, self.h, layers=p.layers, a0=self.x_load + p.a0,
@@ -149,7 +150,9 @@ class DCB:
 
     # --- what differs between the tests ------------------------------------------------------
     def _groups(self):
-        return {"load_upper": (0, self.d, "upper"), "load_lower": (0, self.d, "lower")}
+        # one x only: particles at two x (odd rows start at 3d/4) held at one z would stop the
+        # section turning, a guided end instead of a hinge, stiffer the more rows there are
+        return {"load_upper": (0, self.d / 2, "upper"), "load_lower": (0, self.d / 2, "lower")}
 
     def _boundary_conditions(self):
         for ids, sign in ((self.upper, 1), (self.lower, -1)):

@@ -1,7 +1,7 @@
 """End-loaded split (mode II, ISO 15114) and fixed-ratio mixed mode (FRMM) tests.
 
-Both clamp the uncracked end (all particles with x >= length - clamp held) and load the first
-column of particles at the cracked end (x <= d) along z, free in x, y and rotation:
+Both clamp the uncracked end (all particles with x >= length - clamp held) and load the load
+line at the cracked end (the particles at x = d/4, as for the DCB) along z, free in x, y and rotation:
 ELS pushes both arms down together, FRMM pulls the upper arm up and leaves the lower arm free.
 The crack faces may touch and slide: the particles of the two interface layers over the
 pre-crack (and ``contact_margin`` beyond it) get bounds, a collider finds their contacts, and a
@@ -92,7 +92,7 @@ class ELS(dcb.DCB):
 
     def _groups(self):
         p = self.p
-        return {"load_upper": (0, self.d, "upper"), "load_lower": (0, self.d, "lower"),
+        return {"load_upper": (0, self.d / 2, "upper"), "load_lower": (0, self.d / 2, "lower"),
                 "clamp": (p.length - p.clamp, p.length, "both")}
 
     @property
