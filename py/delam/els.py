@@ -9,16 +9,17 @@ broken bond or a new contact is a frictional crack-face contact (Coulomb frictio
 ``ParallelBondPhys``). The load-point displacement is that of the
 loaded particles, the load the force on them, scaled to the specimen's width.
 
-Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 steps). The ``fast``
-presets use 0.2 m/s with local damping 0.3: on the full-size ELS slice with unbreakable bonds, the
-load over the first 1.75 mm stays within 1.5% of the lattice's statics on average (it oscillates
-by +-4%), where 0.5 m/s was 4% stiffer at 1 mm, 7% at 4.5 mm and 15% at 9 mm.
+Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 steps). The
+``fast`` presets use 0.2 m/s with local damping 0.3. On the full-size ELS slice with unbreakable
+bonds, 0.2 m/s kept the load within 1.5% of the lattice's statics on average over the first
+1.75 mm (oscillating by +-4%; measured with the earlier two-x load line), and 0.5 m/s gives
++2.4% at 6-7 mm with the load line at one x.
 
 Tip-energy correction (``tip_correction``): on for FRMM, off for ELS. The quasi-static crack growth
-of the full-size slices (``DCB.static_crack_growth``) puts the first primary-bond break of the ELS
-at the CBT peak load without it (-0.1%; -7.1% with it: in mode II the softening bonds ahead of the
-tip break first, so the cell the correction measures is not the one that releases the crack),
-and that of the FRMM 15.5% above CBT without it and 3.5% with it.
+of the full-size slices (``DCB.static_crack_growth``) gives the ELS peak 1.7% above CBT without it
+(-5.4% with it: in mode II the softening bonds ahead of the tip break first, so the cell the
+correction measures is not the one that releases the crack), and the FRMM peak 19.8% above
+CBT without it and 6.9% with it.
 """
 import math
 from dataclasses import dataclass, replace
