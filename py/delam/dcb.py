@@ -316,9 +316,7 @@ class DCB:
     def static_first_break_load(self):
         """Load [N] at which the first interface bond fails under quasi-static opening, all bonds
         intact until then, by linear statics of the lattice (``delam.statics``)."""
-        u, load, _ = self._static_opening()
-        worst = max(g for _, g, _ in self._interface_bonds(u))
-        return load / math.sqrt(worst)
+        return float(self.static_crack_growth(breaks=1, until=math.inf)[0, 1])
 
     def tip_energy_share(self):
         """Share eta of the energy released by breaking the crack-tip cell that its own bonds held.
