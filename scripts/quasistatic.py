@@ -13,25 +13,27 @@ against CBT).
 """
 import sys
 import time
-import warnings
 
 from delam import dcb, els, quasistatic, runner
 
-TESTS = {"DCB": (dcb.DCBParams, dcb.params, dcb.DCB), "ELS": (els.ELSParams, None, els.ELS),
-         "FRMM": (els.ELSParams, None, els.FRMM)}
+TESTS = {"DCB": (dcb.params, dcb.DCB), "ELS": (lambda preset="fast", **kw: els.params("ELS", preset, **kw), els.ELS),
+         "FRMM": (lambda preset="fast", **kw: els.params("FRMM", preset, **kw), els.FRMM)}
+
+
+def make(preset="fast", **overrides):
+    """The parameters of the test named by TEST (a table column, else the command line)."""
+    from yade.params import table
+    if table.TEST not in TESTS:
+        raise ValueError(f"TEST must be one of {sorted(TESTS)}, got {table.TEST!r}")
+    return TESTS[table.TEST][0](preset, **overrides)
+
+
 from_argv = next((a for a in sys.argv[1:] if a in TESTS), "DCB")
-# TEST (a table column, else the command line) selects the parameters, so it is read first
-runner.params_from_table(dcb.DCBParams, lambda preset, **kw: None, extra=dict(TEST=from_argv, BREAKS=3000))
+# ELSParams holds every DCBParams field too, so one read serves the three tests
+p, out = runner.params_from_table(els.ELSParams, make, out="", extra=dict(TEST=from_argv, BREAKS=3000))
 from yade.params import table  # noqa: E402
 
-if table.TEST not in TESTS:
-    raise ValueError(f"TEST must be one of {sorted(TESTS)}, got {table.TEST!r}")
-params_class, make, cls = TESTS[table.TEST]
-make = make or (lambda preset="fast", **kw: els.params(table.TEST, preset, **kw))
-with warnings.catch_warnings():  # the second read of the same table line
-    warnings.simplefilter("ignore", UserWarning)
-    p, out = runner.params_from_table(params_class, make, out=table.TEST.lower(),
-                                      extra=dict(TEST=from_argv, BREAKS=3000))
+out, cls = out or table.TEST.lower(), TESTS[table.TEST][1]
 t0 = time.time()
 test = cls(p)
 rows = test.static_crack_growth(breaks=table.BREAKS)

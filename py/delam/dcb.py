@@ -342,22 +342,29 @@ class DCB:
         padded = np.pad(load, half, mode="edge")
         return np.array([np.median(padded[k:k + window]) for k in range(len(load))])
 
-    def summary(self, table, wall):
-        """Peak (of the smoothed load), initial stiffness and propagation-branch RMS against CBT."""
-        disp, load = table[:, 0], self.smoothed(table[:, 1])
+    def against_cbt(self, disp, load):
+        """Peak load [N] and displacement [mm] of the curve (*disp* [mm], *load* [N]), their
+        deviations from CBT's peak, and the RMS deviation from the CBT propagation branch for
+        displacements from 1.3 x that at the peak."""
         k = int(np.argmax(load))
         p_peak, d_peak = load[k], disp[k]
         cbt = self.theory["CBT"]
         p_c, d_c = cbt.peak
-        early = (disp > 0.05 * d_peak) & (disp < 0.5 * d_peak)
-        stiff = np.polyfit(disp[early], load[early], 1)[0] if np.count_nonzero(early) > 2 else math.nan
         prop = disp >= 1.3 * d_peak
         ref = lefm.propagation_load_at(cbt, disp[prop] * 1e-3, self.p.length)
         ok = np.isfinite(ref)
         rms = math.sqrt(np.mean((load[prop][ok] / ref[ok] - 1) ** 2)) if np.any(ok) else math.nan
         return dict(peak_load=p_peak, peak_displacement=d_peak, peak_load_error=p_peak / p_c - 1,
-                    peak_displacement_error=d_peak / (d_c * 1e3) - 1, stiffness=stiff,
-                    stiffness_error=stiff / (cbt.initial_stiffness / 1e3) - 1, propagation_rms=rms,
+                    peak_displacement_error=d_peak / (d_c * 1e3) - 1, propagation_rms=rms)
+
+    def summary(self, table, wall):
+        """Peak (of the smoothed load), initial stiffness and propagation-branch RMS against CBT."""
+        disp, load = table[:, 0], self.smoothed(table[:, 1])
+        s = self.against_cbt(disp, load)
+        d_peak = s["peak_displacement"]
+        early = (disp > 0.05 * d_peak) & (disp < 0.5 * d_peak)
+        stiff = np.polyfit(disp[early], load[early], 1)[0] if np.count_nonzero(early) > 2 else math.nan
+        return dict(s, stiffness=stiff, stiffness_error=stiff / (self.theory["CBT"].initial_stiffness / 1e3) - 1,
                     kinetic_ratio=self.kinetic_ratio(table), wall=wall, steps=O.iter,
                     particles=self.lam.n_particles, bonds=self.lam.n_bonds, name=self.name)
 

@@ -25,18 +25,11 @@ def summary(test, rows):
     branch for displacements from 1.3 x that at the peak, and the mode mixity sum G_I / sum G_II
     of the broken bonds, of ``static_crack_growth`` rows."""
     disp, load = displacement_control(rows)
-    k = int(np.argmax(load))
-    cbt = test.theory["CBT"]
-    p_c, d_c = cbt.peak
-    prop = disp >= 1.3 * disp[k]
-    ref = lefm.propagation_load_at(cbt, disp[prop] * 1e-3, test.p.length)
-    ok = np.isfinite(ref)
-    rms = math.sqrt(np.mean((load[prop][ok] / ref[ok] - 1) ** 2)) if np.any(ok) else math.nan
+    p_c = test.theory["CBT"].peak[0]
     first = rows[np.argmax(rows[:, 3] == 1)] if np.any(rows[:, 3] == 1) else [math.nan] * 4
     mixity = rows[:, 4].sum() / rows[:, 5].sum() if rows[:, 5].sum() > 0 else math.inf
-    return dict(mode_mixity=mixity, peak_load=load[k], peak_displacement=disp[k], peak_load_error=load[k] / p_c - 1,
-                peak_displacement_error=disp[k] / (d_c * 1e3) - 1, first_primary_load=first[1],
-                first_primary_error=first[1] / p_c - 1, propagation_rms=rms, breaks=len(rows),
+    return dict(test.against_cbt(disp, load), mode_mixity=mixity, first_primary_load=first[1],
+                first_primary_error=first[1] / p_c - 1, breaks=len(rows),
                 crack_tip=rows[:, 2][rows[:, 3] == 1].max() if np.any(rows[:, 3] == 1) else math.nan)
 
 
