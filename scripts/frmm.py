@@ -9,7 +9,7 @@ A = 1, B = 2. Boundary conditions: the uncracked end clamped, the first column o
 pulled up, the lower arm free, the crack faces in frictional contact. The summary adds the
 mode mixity G_I/G_II that the broken interface bonds recorded (LEFM: 4/3).
 
-PRESET: ``fast`` (default: a two-row slice scaled to the width, 0.5 m/s, damping 0.3) or
+PRESET: ``fast`` (default: a two-row slice scaled to the width, 0.2 m/s, damping 0.3, to 17 mm) or
 ``paper`` (the full width at 0.1 m/min). Any ELSParams field can be a column of a
 yade-batch table. Outputs: OUT.csv, OUT-breaks.csv, OUT.png and a summary line.
 """

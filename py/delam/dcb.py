@@ -249,26 +249,33 @@ class DCB:
         """Load [N] of the static problem from the nodal forces *f*."""
         return sum(f[6 * i + 2] for i in self.upper) * self.scale
 
-    def _interface_bonds(self, u):
-        """(bond, failure index G_I/G_IC + G_II/G_IIC, stored energy [J]) of every intact interface
-        bond (``statics.Bond``) under the displacement field *u* (relative displacement at the
-        contact point)."""
+    @staticmethod
+    def _interface_bonds():
+        """The intact interface bonds (``statics.Bond``, primary and softening) and, as arrays,
+        their geometry and role parameters, for ``_interface_response``."""
         from delam import statics
-        out = []
-        for bond in statics.intact_bonds():
-            role = bond.role
-            if not role.name.startswith(("primary", "softening")):
-                continue
-            cp = bond.contact_point
-            du = (u[bond.id2, :3] + np.cross(u[bond.id2, 3:], cp - np.array(O.bodies[bond.id2].state.pos))
-                  - u[bond.id1, :3] - np.cross(u[bond.id1, 3:], cp - np.array(O.bodies[bond.id1].state.pos)))
-            n = bond.normal
-            dn = du.dot(n)
-            ds = np.linalg.norm(du - dn * n)
-            area = math.pi * (role.radiusMultiplier * min(bond.r1, bond.r2)) ** 2
-            g = role.kn * max(dn, 0) ** 2 / (2 * role.GIc) + role.ks * ds ** 2 / (2 * role.GIIc)
-            out.append((bond, g, 0.5 * area * (role.kn * dn * dn + role.ks * ds * ds)))
-        return out
+        bonds = [b for b in statics.intact_bonds() if b.role.name.startswith(("primary", "softening"))]
+        pos = np.array([O.bodies[i].state.pos for i in range(len(O.bodies))])
+        arr = dict(id1=np.array([b.id1 for b in bonds]), id2=np.array([b.id2 for b in bonds]),
+                   n=np.array([b.normal for b in bonds]), cp=np.array([b.contact_point for b in bonds]),
+                   kn=np.array([b.role.kn for b in bonds]), ks=np.array([b.role.ks for b in bonds]),
+                   gic=np.array([b.role.GIc for b in bonds]), giic=np.array([b.role.GIIc for b in bonds]),
+                   area=np.array([math.pi * (b.role.radiusMultiplier * min(b.r1, b.r2)) ** 2 for b in bonds]),
+                   primary=np.array([b.role.name.startswith("primary") for b in bonds]))
+        arr["arm1"], arr["arm2"] = arr["cp"] - pos[arr["id1"]], arr["cp"] - pos[arr["id2"]]
+        return bonds, arr
+
+    @staticmethod
+    def _interface_response(arr, u):
+        """Normal opening dn [m], squared sliding ds^2 [m^2] and failure index
+        G_I/G_IC + G_II/G_IIC (Eq. 10) of the bonds *arr* under the displacements *u* (N x 6),
+        from the relative displacement at their contact points."""
+        id1, id2 = arr["id1"], arr["id2"]
+        du = u[id2, :3] + np.cross(u[id2, 3:], arr["arm2"]) - u[id1, :3] - np.cross(u[id1, 3:], arr["arm1"])
+        dn = np.einsum("ij,ij->i", du, arr["n"])
+        ds2 = np.einsum("ij,ij->i", du, du) - dn * dn
+        g = arr["kn"] * np.maximum(dn, 0) ** 2 / (2 * arr["gic"]) + arr["ks"] * ds2 / (2 * arr["giic"])
+        return dn, ds2, g
 
     def static_crack_growth(self, breaks=100, until=None):
         """Quasi-static crack growth of the brittle lattice by sequential linear statics: solve,
@@ -283,13 +290,8 @@ class DCB:
         [J/m^2]) at each critical state; ``delam.quasistatic`` makes the curve under
         displacement control."""
         from delam import statics
-        bonds = [b for b in statics.intact_bonds() if b.role.name.startswith(("primary", "softening"))]
-        pos = np.array([O.bodies[i].state.pos for i in range(len(O.bodies))])
-        id1, id2 = np.array([b.id1 for b in bonds]), np.array([b.id2 for b in bonds])
-        n, cp = np.array([b.normal for b in bonds]), np.array([b.contact_point for b in bonds])
-        kn, ks = np.array([b.role.kn for b in bonds]), np.array([b.role.ks for b in bonds])
-        gic, giic = np.array([b.role.GIc for b in bonds]), np.array([b.role.GIIc for b in bonds])
-        primary = np.array([b.role.name.startswith("primary") for b in bonds])
+        bonds, arr = self._interface_bonds()
+        kn, ks, cp, primary = arr["kn"], arr["ks"], arr["cp"], arr["primary"]
         k = statics.stiffness_matrix()
         alive, rows = np.ones(len(bonds), bool), []
         until = (self.p.target if until is None else until) * 1e3  # mm, as the unit opening
@@ -298,11 +300,8 @@ class DCB:
             self._static_bcs(held, u)
             f = k @ statics.solve(k, held, u)
             load, u = self._static_load(f), u.reshape(-1, 6)
-            du = (u[id2, :3] + np.cross(u[id2, 3:], cp - pos[id2])
-                  - u[id1, :3] - np.cross(u[id1, 3:], cp - pos[id1]))
-            dn = np.einsum("ij,ij->i", du, n)
-            ds2 = np.einsum("ij,ij->i", du, du) - dn * dn
-            g = np.where(alive, kn * np.maximum(dn, 0) ** 2 / (2 * gic) + ks * ds2 / (2 * giic), 0.0)
+            dn, ds2, g = self._interface_response(arr, u)
+            g = np.where(alive, g, 0.0)
             j = int(np.argmax(g))
             scale = 1 / math.sqrt(g[j]) if g[j] > 0 else math.inf  # g grows with the square of the load
             if scale > until:
@@ -326,12 +325,14 @@ class DCB:
         removed bonds held E_b; eta = E_b / dU (1 for a continuum; less where the bond spacing
         does not resolve the crack tip's stress decay)."""
         u, _, energy = self._static_opening()
-        bonds = self._interface_bonds(u)
-        tip = max(bonds, key=lambda b: b[1])[0]
+        bonds, arr = self._interface_bonds()
+        dn, ds2, g = self._interface_response(arr, u)
+        stored = 0.5 * arr["area"] * (arr["kn"] * dn * dn + arr["ks"] * ds2)
+        tip = bonds[int(np.argmax(g))]
         owner = tip.id1 if O.bodies[tip.id1].state.pos[2] < O.bodies[tip.id2].state.pos[2] else tip.id2
-        cell = [(it, e) for it, _, e in bonds if owner in (it.id1, it.id2)]
-        _, _, energy_after = self._static_opening(skip=[(it.id1, it.id2) for it, _ in cell])
-        return sum(e for _, e in cell) / (energy - energy_after)
+        cell = np.flatnonzero((arr["id1"] == owner) | (arr["id2"] == owner))
+        _, _, energy_after = self._static_opening(skip=[(bonds[j].id1, bonds[j].id2) for j in cell])
+        return float(stored[cell].sum() / (energy - energy_after))
 
     # --- post-processing ---------------------------------------------------------------------
     @staticmethod
