@@ -7,7 +7,8 @@ Every case is the ``fast`` DCB geometry (the paper's material, 3 layers per arm,
 L = 100 mm, a0 = 30 mm, a two-row slice, with the tip-energy correction), the two presets and a
 ladder with one knob changed from its base (time-step safety 0.6):
 opening rate, local damping, density (mass) scaling, time-step safety factor, representative
-layers, model width. A slow, damped run is the converged reference. Each case runs in its own
+layers, model width. A slow, damped run is the converged reference; the same with 4 layers is the
+convergence in layers. Each case runs in its own
 yade (*jobs* at a time, default 2, one thread each) and is compared with the reference and with CBT
 LEFM: peak load, propagation-branch RMS (from 1.3 x the reference's peak displacement to the end),
 largest kinetic-to-strain energy ratio before the first break (``DCB.kinetic_ratio``; below
@@ -25,11 +26,11 @@ import time
 import numpy as np
 
 #: name -> overrides of the ``fast`` preset. ``reference`` first: the others are compared with it.
-#: The ladder changes one knob at a time from LADDER (the fast geometry at time-step safety 0.6).
-LADDER = dict(dt_safety=0.6)
+#: The ladder changes one knob at a time from LADDER (the fast geometry at 1 m/s, time-step safety 0.6).
+LADDER = dict(dt_safety=0.6, rate=1.0)
 CASES = {
     "reference (0.25 m/s)": dict(LADDER, rate=0.25),
-    "fast preset (1 m/s, dt safety 0.9)": {},
+    "fast preset (0.5 m/s, dt safety 0.9)": {},
     "accurate preset (0.3 m/s, dt safety 0.9)": dict(rate=0.3),
     "ladder base (1 m/s)": dict(LADDER),
     "rate 0.5 m/s": dict(LADDER, rate=0.5),
@@ -42,6 +43,7 @@ CASES = {
     "dt safety 0.3": dict(LADDER, dt_safety=0.3),
     "2 layers": dict(LADDER, layers=2),
     "4 layers": dict(LADDER, layers=4),
+    "4 layers, 0.25 m/s": dict(LADDER, layers=4, rate=0.25),
     "4-row slice": dict(LADDER, model_width=4 * 0.54e-3),
 }
 OUT = "bench_accuracy"
@@ -83,10 +85,18 @@ def pareto(points):
             if not any(t2 <= t and e2 <= e and (t2, e2) != (t, e) for t2, e2 in points)]
 
 
+def expected_cost(overrides):
+    """Relative cost of a case (steps x particles: particles grow with the layers, steps with
+    the layers as the time step shrinks), to start the longest first."""
+    from delam import dcb
+    p = dcb.params("fast", **overrides)
+    return p.layers ** 3 / p.rate / p.dt_safety / p.density_scaling ** 0.5 * p.model_width
+
+
 def main(jobs):
     os.makedirs(OUT, exist_ok=True)
     names = list(CASES)
-    running, queue = [], list(names)
+    running, queue = [], sorted(names, key=lambda n: -expected_cost(CASES[n]))  # longest first
     t0 = time.time()
     while queue or running:
         while queue and len(running) < jobs:

@@ -6,7 +6,7 @@
 Paper's ELS (section 5): free length 105 mm from the clamp to the load line (a 20 mm
 clamp beyond), width 24 mm, 2h = 3.05 mm, a0 = 60 mm, E1 = 130 GPa, E2 = 8 GPa, G = 6 GPa,
 G_IIC = 856 J/m^2, interfacial strength 48 MPa (interface stiffness tau^2/(2 G_IIC)), seven-bond
-A = 1, B = 8. Boundary conditions: the uncracked end clamped, the first column of both arms
+A = 1, B = 8. Boundary conditions: the uncracked end clamped, the load line of both arms (a hinge)
 pushed down together, the crack faces in frictional contact.
 
 PRESET: ``fast`` (default: a two-row slice scaled to the width, 0.2 m/s, damping 0.3, to 17 mm) or

@@ -5,7 +5,7 @@
 
 Paper's FRMM (section 6): ELS material and geometry with a0 = 45 mm, G_c = G_IC = G_IIC,
 bond strength 48 MPa (60 MPa is the paper's variant: set kn = 60e6**2/(2*856)), seven-bond
-A = 1, B = 2. Boundary conditions: the uncracked end clamped, the first column of the upper arm
+A = 1, B = 2. Boundary conditions: the uncracked end clamped, the load line of the upper arm (a hinge)
 pulled up, the lower arm free, the crack faces in frictional contact. The summary adds the
 mode mixity G_I/G_II that the broken interface bonds recorded (LEFM: 4/3).
 

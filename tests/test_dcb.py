@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+from yade import O
 
 from delam import dcb, runner
 
@@ -63,6 +64,21 @@ def test_tip_correction_brings_initiation_to_lefm(layers, tol):
     t = dcb.DCB(dcb.params("paper", layers=layers, model_width=2 * d, tip_correction=True, **SHORT))
     assert 0.4 < t.eta < 0.9
     assert t.static_first_break_load() / t.theory["CBT"].peak[0] == pytest.approx(1.0, abs=tol)
+
+
+def test_load_line_hinge_holds_the_slice_against_twist():
+    """The load line of a hexagonal layer is every other row: in a two-row slice, one row, off the
+    slice's centre. Free in y and in twist, the linear statics of the slice twists its arms by
+    0.4-0.5 rad and shifts them sideways by 0.2-1.4 mm per mm of opening (this one and the fast
+    DCB: nearly a mechanism, which a long DEM run turns into sliding of the arms after the peak).
+    The hinge (``LOAD_LINE_HELD``) holds them: below 10 um sideways and 0.01 rad about x per mm."""
+    d = 0.81e-3
+    test = dcb.DCB(dcb.params("paper", layers=2, model_width=2 * d, **SHORT))
+    assert all(set(O.bodies[i].state.blockedDOFs) == set(dcb.LOAD_LINE_HELD) for i in test.upper + test.lower)
+    u, load, _ = test._static_opening()
+    assert load > 0
+    assert np.abs(u[:, 1]).max() < 1e-5
+    assert np.abs(u[:, 3]).max() < 0.01
 
 
 @pytest.mark.parametrize("bad", [dict(rate=0), dict(rate=-1.0), dict(target=float("nan")), dict(damping=1.0),

@@ -3,8 +3,9 @@
 Coordinates as in ``delam.packing``: x from the loaded end, the pre-crack from the load line
 (the loaded particles' x, d/4) to a0. Boundary conditions: the load line of each arm (the
 first particle of every even row, all layers: one x) moves apart along z at the opening rate
-(half each), free in x, y and in rotation, so that the arm's end section turns about it like
-the standard's hinge; nothing else is held.
+(half each), free in x and in rotation about y, so that the arm's end section turns about it
+like the standard's hinge, which also holds it in y and against twist (``LOAD_LINE_HELD``);
+nothing else is held.
 The load P is the force those particles transmit, the displacement the opening of the two
 load points (total of both arms). A model narrower than the specimen (``model_width``) is a
 slice of it: its forces are scaled by width / model_width.
@@ -54,6 +55,12 @@ class DCBParams:
     vtk_interval: int = 20000
 
 
+#: DOFs of the load-line particles held by the DEM (YADE's blockedDOFs letters): a hinge along y,
+#: moved in z, free in x and in rotation about y. Its y and twist are held because the load line
+#: of a hexagonal layer is every other row (one row of a 2-row slice), off the slice's centre.
+LOAD_LINE_HELD = "yzXZ"
+DOF_LETTERS = "xyzXYZ"
+
 #: Largest ratio of the free particles' kinetic energy to the strain energy before the first break
 #: (DCB.kinetic_ratio) for which the peak load stays within 2% of a converged run: the accuracy map
 #: has 0.3-1.1% for runs within 1% and 5% for a run 6-9% off (tests/test_stability.py checks it).
@@ -61,13 +68,13 @@ QUASI_STATIC_RATIO = 0.02
 
 #: Named presets: ``paper`` is the paper's setup. ``fast`` keeps the paper's material, layers and
 #: interface on a shorter specimen (L = 100 mm, a0 = 30 mm: its arms' first bending period is
-#: 0.36 ms instead of 1 ms) sliced to two rows of particles, opened at 1 m/s with local damping
-#: 0.2 (about 19 bending periods over the run) and the tip-energy correction: a real DCB against
-#: LEFM in about 2.5 minutes. ``accurate`` is the same at 0.3 m/s. Their errors against a converged
-#: run and against LEFM are in the README (scripts/bench_accuracy.py).
+#: 0.36 ms instead of 1 ms) sliced to two rows of particles, opened at 0.5 m/s with local damping
+#: 0.2 (about 39 bending periods over the run) and the tip-energy correction: a real DCB against
+#: LEFM in about 4 minutes (at 1 m/s the peak is 12% above its quasi-static limit, at 0.5 m/s
+#: 5%). ``accurate`` is the same at 0.3 m/s. Their errors against LEFM are in the README.
 PRESETS = {
     "paper": {},
-    "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, rate=1.0, damping=0.2,
+    "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, rate=0.5, damping=0.2,
                  dt_safety=0.9, tip_correction=True),
 }
 PRESETS["accurate"] = dict(PRESETS["fast"], rate=0.3)
@@ -157,11 +164,21 @@ class DCB:
     def _boundary_conditions(self):
         for ids, sign in ((self.upper, 1), (self.lower, -1)):
             for i in ids:
-                O.bodies[i].state.blockedDOFs = "z"
+                O.bodies[i].state.blockedDOFs = LOAD_LINE_HELD
                 O.bodies[i].state.vel = (0, 0, sign * self.p.rate / 2)
 
+    def _static_problem(self, n_dof):
+        """(held DOFs, prescribed displacements) of the static problem for a 1 mm load-point move:
+        the DOFs the DEM holds (every particle's blockedDOFs) and the test's prescribed moves."""
+        held, u = np.zeros(n_dof, bool), np.zeros(n_dof)
+        for b in O.bodies:
+            for letter in b.state.blockedDOFs:
+                held[6 * b.id + DOF_LETTERS.index(letter)] = True
+        self._static_bcs(held, u)
+        return held, u
+
     def _static_bcs(self, held, u):
-        """Held DOFs and prescribed displacements of the static problem for a 1 mm load-point move."""
+        """Held DOFs and prescribed displacements of the test's boundary conditions (1 mm move)."""
         for ids, sign in ((self.upper, 1), (self.lower, -1)):
             for i in ids:
                 held[6 * i + 2], u[6 * i + 2] = True, sign * 0.5e-3
@@ -240,8 +257,7 @@ class DCB:
         """Linear statics for a 1 mm load-point move: (displacements N x 6, load [N], energy [J])."""
         from delam import statics
         k = statics.stiffness_matrix(skip)
-        held, u = np.zeros(k.shape[0], bool), np.zeros(k.shape[0])
-        self._static_bcs(held, u)
+        held, u = self._static_problem(k.shape[0])
         f = k @ statics.solve(k, held, u)
         return u.reshape(-1, 6), self._static_load(f), 0.5 * u @ f
 
@@ -296,8 +312,7 @@ class DCB:
         alive, rows = np.ones(len(bonds), bool), []
         until = (self.p.target if until is None else until) * 1e3  # mm, as the unit opening
         for _ in range(min(breaks, len(bonds))):
-            held, u = np.zeros(k.shape[0], bool), np.zeros(k.shape[0])
-            self._static_bcs(held, u)
+            held, u = self._static_problem(k.shape[0])
             f = k @ statics.solve(k, held, u)
             load, u = self._static_load(f), u.reshape(-1, 6)
             dn, ds2, g = self._interface_response(arr, u)
