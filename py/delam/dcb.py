@@ -178,12 +178,12 @@ class DCB:
         return held, u
 
     def _static_bcs(self, held, u):
-        """Held DOFs and prescribed displacements of the test's boundary conditions (1 mm move)."""
+        """Prescribed displacements of the held DOFs for a 1 mm load-point move (and, for the DCB,
+        whose far end is free, the DOFs that remove its rigid modes)."""
         for ids, sign in ((self.upper, 1), (self.lower, -1)):
-            for i in ids:
-                held[6 * i + 2], u[6 * i + 2] = True, sign * 0.5e-3
+            u[[6 * i + 2 for i in ids]] = sign * 0.5e-3
         far = int(np.argmax([b.state.pos[0] for b in O.bodies]))
-        held[6 * far], held[6 * far + 1], held[6 * self.upper[0] + 1] = True, True, True  # rigid modes
+        held[6 * far], held[6 * far + 1] = True, True  # rigid modes (y is held at the load line)
 
     def _theory(self, corrected):
         p = self.p

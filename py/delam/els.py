@@ -14,13 +14,14 @@ Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 
 ``fast`` presets use 0.2 m/s with local damping 0.3. On the full-size ELS slice with unbreakable
 bonds, 0.2 m/s kept the load within 1.5% of the lattice's statics on average over the first
 1.75 mm (oscillating by +-4%; measured with the earlier two-x load line), and 0.5 m/s gives
-+2.4% at 6-7 mm with the load line at one x.
++2.4% at 6-7 mm with the load line at one x. In the full-size runs at 0.2 m/s the kinetic
+energy stays under 0.13% (ELS) and 0.07% (FRMM) of the strain energy before the first break.
 
 Tip-energy correction (``tip_correction``): on for FRMM, off for ELS. The quasi-static crack growth
-of the full-size slices (``DCB.static_crack_growth``) gives the ELS peak 1.7% above CBT without it
-(-5.4% with it: in mode II the softening bonds ahead of the tip break first, so the cell the
-correction measures is not the one that releases the crack), and the FRMM peak 19.8% above
-CBT without it and 6.9% with it.
+of the full-size slices (``DCB.static_crack_growth``) gives the ELS peak 0.9% above CBT without it
+(-6.2% with it: in mode II the softening bonds ahead of the tip break first, so the cell the
+correction measures is not the one that releases the crack), and the FRMM peak 21.4% above
+CBT without it and 8.5% with it.
 """
 import math
 from dataclasses import dataclass, replace
@@ -125,10 +126,7 @@ class ELS(dcb.DCB):
         O.engines = O.engines[:1] + [collider] + O.engines[1:]
 
     def _static_bcs(self, held, u):
-        for i in self.lam.groups["clamp"]:
-            held[6 * int(i):6 * int(i) + 6] = True
-        for i in self.loaded:
-            held[6 * i + 2], u[6 * i + 2] = True, self.direction * 1e-3
+        u[[6 * i + 2 for i in self.loaded]] = self.direction * 1e-3  # the clamp holds the rigid modes
 
     def _static_load(self, f):
         return self.direction * sum(f[6 * i + 2] for i in self.loaded) * self.scale
