@@ -28,8 +28,8 @@ def test_dcb_quasi_static_growth_follows_cbt():
                                                           ("FRMM", els.FRMM, 0.07, 0.10)])
 def test_full_size_els_frmm_initiation(test, cls, tol_first, tol_peak):
     """Full-size ELS and FRMM slices with their fast presets' interface (ELS as is, FRMM with
-    the tip correction): the first primary bond fails near the CBT peak load (ELS +0.0%, FRMM
-    -4.9%), the peak is CBT's (+1.7%, +6.9%), and the FRMM's broken bonds record the LEFM mode
+    the tip correction): the first primary bond fails near the CBT peak load (ELS -0.3%, FRMM
+    -3.5%), the peak is CBT's (+0.9%, +8.5%), and the FRMM's broken bonds record the LEFM mode
     partition G_I/G_II = 4/3 (1.24)."""
     t = cls(els.params(test, "fast"))
     p_c, d_c = t.theory["CBT"].peak

@@ -95,8 +95,7 @@ class ELS(dcb.DCB):
 
     def _groups(self):
         p = self.p
-        return {"load_upper": (0, self.d / 2, "upper"), "load_lower": (0, self.d / 2, "lower"),
-                "clamp": (p.length - p.clamp, p.length, "both")}
+        return {**super()._groups(), "clamp": (p.length - p.clamp, p.length, "both")}  # DCB's load line
 
     @property
     def loaded(self):
