@@ -1,8 +1,9 @@
 """ELS and FRMM: compliance against CBT, dynamics against statics, crack faces in contact."""
+import numpy as np
 import pytest
 from yade import O
 
-from delam import els, runner
+from delam import elastica, els, runner
 
 SHORT = dict(length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3)
 
@@ -32,3 +33,29 @@ def test_els_run_is_quasi_static_and_crack_faces_touch():
     candidates = [i for i in O.interactions.all(False) if not i.isReal]
     assert len(candidates) > 0
     assert all(i.geom.penetrationDepth < 1e-3 * t.d for i in O.interactions if not i.phys.bonded)
+
+
+def test_hinge_turns_freely_at_large_deflection():
+    """Unbreakable short ELS pushed to 13% of its free length: the DEM's secant stiffness over
+    the lattice's linear statics is the elastica's geometric stiffening (2.3%), within 1.5%.
+    The hinge is one particle per row in the arm's middle layer; with the whole end section held
+    at one z (it cannot turn without stretching) this slice gives +6.5% (the full-size ELS +13%
+    at 13 mm), and a law whose bond kinematics were not objective would stiffen or soften too."""
+    layers = 2
+    d = 1.525e-3 / layers
+    p = els.params("ELS", "fast", length=0.05, clamp=0.01, a0=0.023, layers=layers, model_width=2 * d,
+                   GIc=1e12, GIIc=1e12, rate=1.0, interval=200)
+    free = p.length - p.clamp - d / 4
+    t = els.ELS(els.replace(p, target=0.13 * free))
+    assert t.free_length == pytest.approx(free)
+    _, load, _ = t._static_opening()
+    rec = runner.Recorder(t, interval=p.interval, quiet=True)
+    runner.run()
+    disp, force = rec.table[:, 0] * 1e-3, rec.table[:, 1]
+    late = disp > 0.9 * t.target
+    dem = np.mean(force[late] / (load / 1e-3 * disp[late]))
+    E, b, h = p.E1, p.width, p.thickness / 2
+    segments = [(p.a0, 2 * E * b * h ** 3 / 12), (free - p.a0, E * b * (2 * h) ** 3 / 12)]  # cracked, intact
+    theory = elastica.stiffening(segments, 0.95 * t.target)
+    assert theory > 1.015
+    assert dem == pytest.approx(theory, abs=0.015)

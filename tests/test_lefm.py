@@ -45,3 +45,12 @@ def test_frmm_table(theory, pc, dc):
     gI, gII = t.release_rates(p, 45e-3)
     if theory == "SBT":
         assert gI / gII == pytest.approx(4 / 3, rel=1e-12)
+
+
+def test_elastica_matches_the_published_large_deflection():
+    """A uniform cantilever under a dead end load with P L^2 / EI = 1 deflects by 0.3017 L
+    (Bisshopp and Drucker 1945), against 1/3 L by linear theory; a small load gives linear theory."""
+    from delam import elastica
+    assert elastica.linear_stiffness([(1.0, 1.0)]) == pytest.approx(3.0)
+    assert elastica.tip_deflections([(1.0, 1.0)], [1.0])[0] == pytest.approx(0.3017, abs=2e-4)
+    assert elastica.stiffening([(0.4, 1.0), (0.6, 4.0)], 1e-4) == pytest.approx(1.0, abs=1e-5)

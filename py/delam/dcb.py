@@ -2,10 +2,10 @@
 
 Coordinates as in ``delam.packing``: x from the loaded end, the pre-crack from the load line
 (the loaded particles' x, d/4) to a0. Boundary conditions: the load line of each arm (the
-first particle of every even row, all layers: one x) moves apart along z at the opening rate
-(half each), free in x and in rotation about y, so that the arm's end section turns about it
-like the standard's hinge, which also holds it in y and against twist (``LOAD_LINE_HELD``);
-nothing else is held.
+first particle of every even row in the arm's middle layer: one x, one z) moves apart along z
+at the opening rate (half each), free in x and in rotation about y, so that the arm's end
+section turns about it like the standard's hinge pin; the end section (those rows, all layers)
+is held in y and against twist (``LOAD_LINE_HELD``, ``END_SECTION_HELD``); nothing else is held.
 The load P is the force those particles transmit, the displacement the opening of the two
 load points (total of both arms). A model narrower than the specimen (``model_width``) is a
 slice of it: its forces are scaled by width / model_width.
@@ -55,9 +55,14 @@ class DCBParams:
     vtk_interval: int = 20000
 
 
-#: DOFs of the load-line particles held by the DEM (YADE's blockedDOFs letters): a hinge along y,
-#: moved in z, free in x and in rotation about y. Its y and twist are held because the load line
-#: of a hexagonal layer is every other row (one row of a 2-row slice), off the slice's centre.
+#: DOFs held by the DEM at an arm's loaded end (YADE's blockedDOFs letters), the standard's hinge:
+#: the whole end section (the particles at x = d/4, every other row of each layer) is held in y and
+#: in rotation about x and z (END_SECTION_HELD), because in a 2-row slice that is one row, off the
+#: slice's centre, and free it lets the arms twist and slide sideways. Only the section's particles
+#: in the arm's middle layer, the pin, are moved in z (LOAD_LINE_HELD): held at one z, the
+#: particles of a whole section cannot turn together at large rotation without stretching the
+#: section by 1/cos(theta) - 1, which stiffened the full-size ELS by 11% at 11 mm (2% elastica).
+END_SECTION_HELD = "yXZ"
 LOAD_LINE_HELD = "yzXZ"
 DOF_LETTERS = "xyzXYZ"
 
@@ -130,8 +135,8 @@ class DCB:
         if p.density_scaling != 1:
             for b in O.bodies:
                 b.state.mass, b.state.inertia = b.state.mass * p.density_scaling, b.state.inertia * p.density_scaling
-        self.upper = [int(i) for i in self.lam.groups["load_upper"]]
-        self.lower = [int(i) for i in self.lam.groups["load_lower"]]
+        self.upper = self._hinge_line(self.lam.groups["load_upper"], upper=True)
+        self.lower = self._hinge_line(self.lam.groups["load_lower"], upper=False)
         self._boundary_conditions()
         self.lam.law.recordBreaks = True
         self.eta = 1.0
@@ -161,11 +166,26 @@ class DCB:
         # section turning, a guided end instead of a hinge, stiffer the more rows there are
         return {"load_upper": (0, self.d / 2, "upper"), "load_lower": (0, self.d / 2, "lower")}
 
+    def _hinge_line(self, ids, upper):
+        """The load line among an arm's end section *ids*: its particles in the arm's middle layer
+        (of the two middle layers, the one nearer the crack plane), the hinge's pin."""
+        layers = self.p.layers
+        k = 2 * layers - 1 - layers // 2 if upper else layers // 2
+        z = (k + 0.5) * self.d
+        return [int(i) for i in ids if abs(O.bodies[int(i)].state.pos[2] - z) < 0.25 * self.d]
+
+    def _hold_end(self, section, line, vz):
+        """The standard's hinge at an arm's end: the end *section* held in y and against twist, its
+        *line* (the pin) moved along z at *vz* [m/s]."""
+        for i in section:
+            O.bodies[int(i)].state.blockedDOFs = END_SECTION_HELD
+        for i in line:
+            O.bodies[i].state.blockedDOFs = LOAD_LINE_HELD
+            O.bodies[i].state.vel = (0, 0, vz)
+
     def _boundary_conditions(self):
-        for ids, sign in ((self.upper, 1), (self.lower, -1)):
-            for i in ids:
-                O.bodies[i].state.blockedDOFs = LOAD_LINE_HELD
-                O.bodies[i].state.vel = (0, 0, sign * self.p.rate / 2)
+        self._hold_end(self.lam.groups["load_upper"], self.upper, self.p.rate / 2)
+        self._hold_end(self.lam.groups["load_lower"], self.lower, -self.p.rate / 2)
 
     def _static_problem(self, n_dof):
         """(held DOFs, prescribed displacements) of the static problem for a 1 mm load-point move:

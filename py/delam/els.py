@@ -1,8 +1,8 @@
 """End-loaded split (mode II, ISO 15114) and fixed-ratio mixed mode (FRMM) tests.
 
 Both clamp the uncracked end (all particles with x >= length - clamp held) and load the load
-line at the cracked end (the particles at x = d/4, a hinge as for the DCB) along z, free in x and
-in rotation about y:
+line at the cracked end (a hinge as for the DCB: the arm's middle layer at x = d/4 moved along z,
+free in x and in rotation about y, the end section held in y and against twist):
 ELS pushes both arms down together, FRMM pulls the upper arm up and leaves the lower arm free.
 The crack faces may touch and slide: the particles of the two interface layers over the
 pre-crack (and ``contact_margin`` beyond it) get bounds, a collider finds their contacts, and a
@@ -108,9 +108,9 @@ class ELS(dcb.DCB):
     def _boundary_conditions(self):
         for i in self.lam.groups["clamp"]:
             O.bodies[int(i)].state.blockedDOFs = "xyzXYZ"
-        for i in self.loaded:
-            O.bodies[i].state.blockedDOFs = dcb.LOAD_LINE_HELD
-            O.bodies[i].state.vel = (0, 0, self.direction * self.p.rate)
+        for arm, line in (("upper", self.upper), ("lower", self.lower)):
+            if arm in self.loaded_arms:
+                self._hold_end(self.lam.groups["load_" + arm], line, self.direction * self.p.rate)
         # Crack faces: only the two interface layers over the pre-crack and contact_margin beyond
         # it take part in contact detection, and pairs inside one arm are skipped (same groupMask,
         # avoidSelfInteractionMask), so the engine keeps every bond but the few across that zone.
