@@ -71,10 +71,15 @@ def test_load_line_hinge_holds_the_slice_against_twist():
     slice's centre. Free in y and in twist, the linear statics of the slice twists its arms by
     0.4-0.5 rad and shifts them sideways by 0.2-1.4 mm per mm of opening (this one and the fast
     DCB: nearly a mechanism, which a long DEM run turns into sliding of the arms after the peak).
-    The hinge (``LOAD_LINE_HELD``) holds them: below 10 um sideways and 0.01 rad about x per mm."""
+    The hinge (the end section held in y and against twist, ``END_SECTION_HELD``) holds them:
+    below 10 um sideways and 0.01 rad about x per mm (with only the pin, the middle layer's
+    particles, held so: 22 um per mm)."""
     d = 0.81e-3
     test = dcb.DCB(dcb.params("paper", layers=2, model_width=2 * d, **SHORT))
+    section = [int(i) for arm in ("load_upper", "load_lower") for i in test.lam.groups[arm]]
     assert all(set(O.bodies[i].state.blockedDOFs) == set(dcb.LOAD_LINE_HELD) for i in test.upper + test.lower)
+    assert all(set(dcb.END_SECTION_HELD) <= set(O.bodies[i].state.blockedDOFs) for i in section)
+    assert len(section) == 2 * len(test.upper + test.lower)  # two layers: the pin is one of them
     u, load, _ = test._static_opening()
     assert load > 0
     assert np.abs(u[:, 1]).max() < 1e-5

@@ -11,11 +11,11 @@ broken bond or a new contact is a frictional crack-face contact (Coulomb frictio
 loaded particles, the load the force on them, scaled to the specimen's width.
 
 Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 steps). The
-``fast`` presets use 0.2 m/s with local damping 0.3. On the full-size ELS slice with unbreakable
-bonds, 0.2 m/s kept the load within 1.5% of the lattice's statics on average over the first
-1.75 mm (oscillating by +-4%; measured with the earlier two-x load line), and 0.5 m/s gives
-+2.4% at 6-7 mm with the load line at one x. In the full-size runs at 0.2 m/s the kinetic
-energy stays under 0.13% (ELS) and 0.07% (FRMM) of the strain energy before the first break.
+``fast`` presets use 0.2 m/s with local damping 0.3. An unbreakable full-size ELS slice at 0.5 m/s
+follows its linear statics times the elastica's geometric stiffening (``delam.elastica``) within
+0.9%: DEM over statics 1.011, 1.009, 1.012, 1.016, 1.023 at 4, 6, 8, 10 and 12 mm against
+1.002, 1.005, 1.009, 1.014, 1.020. In the full-size runs at 0.2 m/s the kinetic energy stays
+under 0.13% (ELS) and 0.07% (FRMM) of the strain energy before the first break.
 
 Tip-energy correction (``tip_correction``): on for FRMM, off for ELS. The quasi-static crack growth
 of the full-size slices (``DCB.static_crack_growth``) gives the ELS peak 0.9% above CBT without it
