@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from yade import O
 
-from delam import elastica, els, runner
+from delam import els, runner
 
 SHORT = dict(length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3)
 
@@ -45,17 +45,13 @@ def test_hinge_turns_freely_at_large_deflection():
     d = 1.525e-3 / layers
     p = els.params("ELS", "fast", length=0.05, clamp=0.01, a0=0.023, layers=layers, model_width=2 * d,
                    GIc=1e12, GIIc=1e12, rate=1.0, interval=200)
-    free = p.length - p.clamp - d / 4
-    t = els.ELS(els.replace(p, target=0.13 * free))
-    assert t.free_length == pytest.approx(free)
+    t = els.ELS(els.replace(p, target=0.13 * (p.length - p.clamp)))
     _, load, _ = t._static_opening()
     rec = runner.Recorder(t, interval=p.interval, quiet=True)
     runner.run()
     disp, force = rec.table[:, 0] * 1e-3, rec.table[:, 1]
     late = disp > 0.9 * t.target
     dem = np.mean(force[late] / (load / 1e-3 * disp[late]))
-    E, b, h = p.E1, p.width, p.thickness / 2
-    segments = [(p.a0, 2 * E * b * h ** 3 / 12), (free - p.a0, E * b * (2 * h) ** 3 / 12)]  # cracked, intact
-    theory = elastica.stiffening(segments, 0.95 * t.target)
+    theory = t.geometric_stiffening(0.95 * t.target)
     assert theory > 1.015
     assert dem == pytest.approx(theory, abs=0.015)

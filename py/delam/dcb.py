@@ -61,7 +61,7 @@ class DCBParams:
 #: slice's centre, and free it lets the arms twist and slide sideways. Only the section's particles
 #: in the arm's middle layer, the pin, are moved in z (LOAD_LINE_HELD): held at one z, the
 #: particles of a whole section cannot turn together at large rotation without stretching the
-#: section by 1/cos(theta) - 1, which stiffened the full-size ELS by 11% at 11 mm (2% elastica).
+#: section by 1/cos(theta) - 1, which stiffened the full-size ELS by 13% at 13 mm (elastica: 2.4%).
 END_SECTION_HELD = "yXZ"
 LOAD_LINE_HELD = "yzXZ"
 DOF_LETTERS = "xyzXYZ"

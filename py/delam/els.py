@@ -30,7 +30,7 @@ import numpy as np
 from yade import O
 from yade.wrapper import Bo1_Sphere_Aabb, InsertionSortCollider
 
-from delam import dcb, lefm, packing
+from delam import dcb, elastica, lefm, packing
 
 ELS_STRENGTH = 48e6  # Pa, the paper's interfacial strength: k = tau^2 / (2 G_IIC) (Eq. 9)
 
@@ -137,6 +137,15 @@ class ELS(dcb.DCB):
         """Force on the loaded particles along the loading direction [N], for the specimen's width."""
         return -self.direction * sum(O.forces.f(i)[2] for i in self.loaded) * self.scale
 
+    def geometric_stiffening(self, deflection):
+        """Load over linear beam theory's at the load-point *deflection* [m] by the elastica of
+        the specimen's beam (``delam.elastica``): the loaded arms over the crack, the whole
+        thickness beyond it, clamped at the clamp's face. LEFM (SBT, CBT) is linear."""
+        p, h = self.p, self.h
+        arm = p.E1 * p.width * h ** 3 / 12
+        segments = [(p.a0, len(self.loaded_arms) * arm), (self.free_length - p.a0, 8 * arm)]
+        return elastica.stiffening(segments, deflection)
+
     def _theory(self, corrected):
         p = self.p
         return lefm.ELS(p.E1, p.E2, p.G12, self.h, p.width, self.free_length, p.a0, p.GIIc, corrected=corrected)
@@ -172,6 +181,8 @@ def main(test):
                                       out=test.lower())
     t, _, summary = dcb.run_dcb(p, prefix=out, test_class=cls)
     print(dcb.summary_line(summary))
+    print(f"{test} large deflection: the elastica puts the load at the peak displacement "
+          f"{100 * (t.geometric_stiffening(summary['peak_displacement'] * 1e-3) - 1):+.1f}% above linear beam theory")
     if test == "FRMM":
         mix = t.mode_mixity()
         print("FRMM mode mixity of the broken interface bonds: " +
