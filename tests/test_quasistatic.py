@@ -11,7 +11,7 @@ from delam import dcb, els, quasistatic
 
 def test_dcb_quasi_static_growth_follows_cbt():
     """The fast DCB lattice (3 layers, seven-bond, tip correction): the peak load is CBT's within
-    the lattice's converged error (3 and 4 layers peak 4.2% and 5.0% under CBT), and the
+    the lattice's converged error (3 and 4 layers peak 4.3% and 5.0% under CBT), and the
     propagation branch follows CBT's within the 10% of the issue (1.9%)."""
     t = dcb.DCB(dcb.params("fast"))
     rows = t.static_crack_growth(breaks=400, until=5e-3)

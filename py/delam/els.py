@@ -11,11 +11,12 @@ broken bond or a new contact is a frictional crack-face contact (Coulomb frictio
 loaded particles, the load the force on them, scaled to the specimen's width.
 
 Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 steps). The
-``fast`` presets use 0.2 m/s with local damping 0.3. An unbreakable full-size ELS slice at 0.5 m/s
-follows its linear statics times the elastica's geometric stiffening (``delam.elastica``) within
-0.9%: DEM over statics 1.011, 1.009, 1.012, 1.016, 1.023 at 4, 6, 8, 10 and 12 mm against
-1.002, 1.005, 1.009, 1.014, 1.020. In the full-size runs at 0.2 m/s the kinetic energy stays
-under 0.13% (ELS) and 0.07% (FRMM) of the strain energy before the first break.
+``fast`` presets use 0.2 m/s with local damping 0.3. In the full-size runs at 0.2 m/s the load
+before the first break is the lattice's linear statics times the elastica's geometric stiffening
+(``ELS.geometric_stiffening``) within 0.4% (ELS: 1.005, 1.007, 1.010 at 2, 6 and 8 mm against
+1.001, 1.005, 1.009; FRMM: 1.005, 1.018, 1.024 at 2, 10 and 12 mm against 1.001, 1.017, 1.024),
+and the kinetic energy stays under 0.13% (ELS) and 0.07% (FRMM) of the strain energy. An
+unbreakable ELS at 0.5 m/s stays within 0.9% of it up to 13 mm.
 
 Tip-energy correction (``tip_correction``): on for FRMM, off for ELS. The quasi-static crack growth
 of the full-size slices (``DCB.static_crack_growth``) gives the ELS peak 0.9% above CBT without it
