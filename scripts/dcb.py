@@ -6,9 +6,9 @@
 Specimen and material are the paper's (section 4): L = 180 mm, width 10 mm, 2h = 3.24 mm,
 a0 = 50 mm, E1 = 130 GPa, E2 = 6.5 GPa, G12 = 2.7 GPa, G_IC = 643 J/m^2, seven-bond interface
 A = 4, B = 8, interface stiffness 1200 GPa/m, three representative layers per arm.
-Boundary conditions (delam.dcb): the load line of each arm (the particles at x = d/4) is pulled
-apart along z, free to slide in x and to turn about y (the standard's hinges, held in y and
-against twist); the far end is free.
+Boundary conditions (delam.dcb): the load line of each arm (its middle layer's particles at
+x = d/4, the hinge's pin) is pulled apart along z, free to slide in x and to turn about y; the
+end section is held in y and against twist (the standard's hinges); the far end is free.
 
 PRESET selects a named set (delam.dcb.PRESETS): ``fast`` (default) keeps the paper's material,
 layers and interface on a shorter specimen (L = 100 mm, a0 = 30 mm) sliced to two particle rows

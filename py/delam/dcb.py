@@ -75,8 +75,8 @@ QUASI_STATIC_RATIO = 0.02
 #: interface on a shorter specimen (L = 100 mm, a0 = 30 mm: its arms' first bending period is
 #: 0.36 ms instead of 1 ms) sliced to two rows of particles, opened at 0.5 m/s with local damping
 #: 0.2 (about 39 bending periods over the run) and the tip-energy correction: a real DCB against
-#: LEFM in about 4 minutes (at 1 m/s the peak is 12% above its quasi-static limit, at 0.5 m/s
-#: 5%). ``accurate`` is the same at 0.3 m/s. Their errors against LEFM are in the README.
+#: LEFM in about 4 minutes (the peak is about 3.5% above its quasi-static limit at 0.5 m/s, 17%
+#: at 1 m/s). ``accurate`` is the same at 0.3 m/s. Their errors against LEFM are in the README.
 PRESETS = {
     "paper": {},
     "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, rate=0.5, damping=0.2,
