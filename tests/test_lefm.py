@@ -54,3 +54,13 @@ def test_elastica_matches_the_published_large_deflection():
     assert elastica.linear_stiffness([(1.0, 1.0)]) == pytest.approx(3.0)
     assert elastica.tip_deflections([(1.0, 1.0)], [1.0])[0] == pytest.approx(0.3017, abs=2e-4)
     assert elastica.stiffening([(0.4, 1.0), (0.6, 4.0)], 1e-4) == pytest.approx(1.0, abs=1e-5)
+
+
+@pytest.mark.parametrize("segments,deflection,name", [([(1.0, 1.0)], -1e-3, "deflection"),
+                                                      ([(1.0, 1.0)], float("nan"), "deflection"),
+                                                      ([(0.0, 1.0)], 1e-3, "segment length"),
+                                                      ([(1.0, -2.0)], 1e-3, "segment EI")])
+def test_elastica_bad_input_names_the_parameter(segments, deflection, name):
+    from delam import elastica
+    with pytest.raises(ValueError, match=name):
+        elastica.stiffening(segments, deflection)

@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+from delam.calibration import check_positive
+
 
 def _integrate(segments, load, theta0, steps):
     """Slope at the clamp and tip deflection [m] for end loads *load* [N] and tip slopes *theta0*
@@ -47,6 +49,8 @@ def linear_stiffness(segments):
     """End-load stiffness [N/m] of linear (Euler-Bernoulli) beam theory: 1/k = int s^2/EI ds."""
     s, compliance = 0.0, 0.0
     for length, ei in segments:
+        check_positive("segment length", length)
+        check_positive("segment EI", ei)
         compliance += ((s + length) ** 3 - s ** 3) / (3 * ei)
         s += length
     return 1 / compliance
@@ -54,6 +58,7 @@ def linear_stiffness(segments):
 
 def stiffening(segments, deflection):
     """Secant stiffness at the tip *deflection* [m] over the linear stiffness, P / (k delta)."""
+    check_positive("deflection", deflection)
     k = linear_stiffness(segments)
     loads = k * deflection * np.linspace(0.9, 1.3, 9)
     deltas = tip_deflections(segments, loads)
