@@ -66,23 +66,50 @@ def test_every_bond_has_the_length_its_role_says():
     assert seen == set(lengths)
 
 
-def test_seven_bond_energy_per_particle_is_the_fracture_energy():
-    lam = packing.generate(length=12 * D, width=4 * D, arm_thickness=3 * D, layers=3, a0=4 * D, ply=PLY,
+def interface_energies(a0):
+    """Fracture energy G_IC A_b [J] of each interface bond (id1, id2) of a seven-bond laminate
+    with pre-crack *a0*, the paper's split, and the interface area per particle [m^2]."""
+    O.reset()
+    lam = packing.generate(length=12 * D, width=4 * D, arm_thickness=3 * D, layers=3, a0=a0, ply=PLY,
                            interface=Interface(model="seven-bond", split="paper"))
-    a_p = (12 * D / lam.nx) * (4 * D / lam.ny)
     energy = {}
     for i in O.interactions:
         r = i.phys.role
         if r.name.startswith(("primary", "softening")):
-            area = math.pi * (r.radiusMultiplier * D / 2) ** 2
-            energy[i.id1] = energy.get(i.id1, 0.0) + r.GIc * area
-    x = np.array([b.state.pos[0] for b in O.bodies])
-    lower_top = lam.ids[(2 * lam.ny) * lam.nx: 3 * lam.ny * lam.nx]
-    assert sorted(energy) == sorted(int(i) for i in lower_top if x[i] >= 4 * D)
-    g = np.array(list(energy.values())) / a_p
-    assert np.allclose(g, 643.0, rtol=1e-12)  # edges and crack front included
+            energy[(i.id1, i.id2)] = r.GIc * math.pi * (r.radiusMultiplier * D / 2) ** 2
+    return lam, energy, (12 * D / lam.nx) * (4 * D / lam.ny)
+
+
+def per_particle(energy):
+    total = {}
+    for (i, _), e in energy.items():
+        total[i] = total.get(i, 0.0) + e
+    return total
+
+
+def test_seven_bond_energy_per_particle_is_the_fracture_energy():
+    lam, energy, a_p = interface_energies(0.0)
+    g = np.array(list(per_particle(energy).values())) / a_p
+    assert len(g) == lam.nx * lam.ny
+    assert np.allclose(g, 643.0, rtol=1e-12)  # the specimen's edges included (6/m rule)
     g1, gi = split.paper(643.0, 4, 8)
     assert g1 == pytest.approx(4 * 2 ** 4 * gi) and g1 + 6 * gi == pytest.approx(643.0)
+
+
+def test_pre_crack_cuts_bonds_without_reweighting_the_front():
+    _, whole, a_p = interface_energies(0.0)
+    lam, cut, _ = interface_energies(4 * D)
+    x = np.array([b.state.pos[0] for b in O.bodies])
+    assert set(cut) < set(whole)
+    assert all(e == whole[pair] for pair, e in cut.items())  # the bonds that span it are crack
+    g = per_particle(cut)
+    lower_top = lam.ids[(2 * lam.ny) * lam.nx: 3 * lam.ny * lam.nx]
+    assert sorted(g) == sorted(int(i) for i in lower_top if x[i] >= 4 * D)
+    behind_front = [i for i in g if x[i] >= 5 * D]  # all in-plane neighbours intact
+    front = [i for i in g if x[i] < 4.5 * D]
+    assert np.allclose([g[i] / a_p for i in behind_front], 643.0, rtol=1e-12)
+    g1, _ = split.paper(643.0, 4, 8)
+    assert all(g1 < g[i] / a_p < 643.0 * (1 - 1e-6) for i in front)
 
 
 def test_groups_and_masks():

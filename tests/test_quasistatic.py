@@ -11,8 +11,8 @@ from delam import dcb, els, quasistatic
 
 def test_dcb_quasi_static_growth_follows_cbt():
     """The fast DCB lattice (3 layers, seven-bond, tip correction): the peak load is CBT's within
-    the lattice's converged error (3 and 4 layers peak 4.3% and 5.0% under CBT), and the
-    propagation branch follows CBT's within the 10% of the issue (1.9%)."""
+    the lattice's converged error (3 layers peak 3.2% under CBT), and the propagation branch
+    follows CBT's within the 10% of the issue (0.2%)."""
     t = dcb.DCB(dcb.params("fast"))
     rows = t.static_crack_growth(breaks=400, until=5e-3)
     s = quasistatic.summary(t, rows)
@@ -24,19 +24,21 @@ def test_dcb_quasi_static_growth_follows_cbt():
     assert x.max() > t.p.a0 * 1e3 + 5
 
 
-@pytest.mark.parametrize("test,cls,tol_first,tol_peak", [("ELS", els.ELS, 0.03, 0.04),
-                                                          ("FRMM", els.FRMM, 0.07, 0.10)])
-def test_full_size_els_frmm_initiation(test, cls, tol_first, tol_peak):
+@pytest.mark.parametrize("test,cls,first,peak", [("ELS", els.ELS, (-0.03, 0.03), (-0.04, 0.04)),
+                                                  ("FRMM", els.FRMM, (-0.10, 0.10), (-0.08, 0.03))])
+def test_full_size_els_frmm_initiation(test, cls, first, peak):
     """Full-size ELS and FRMM slices with their fast presets' interface (ELS as is, FRMM with
     the tip correction): the first primary bond fails near the CBT peak load (ELS -0.3%, FRMM
-    -3.5%), the peak is CBT's (+0.9%, +8.5%), and the FRMM's broken bonds record the LEFM mode
-    partition G_I/G_II = 4/3 (1.24)."""
+    -7.4%), the peak is CBT's (+0.9%, -4.3%), and the FRMM's broken bonds record the LEFM mode
+    partition G_I/G_II = 4/3 (1.25). The FRMM's window is the DCB lattice's: at most 8% under
+    CBT, where 3 and 4 layers converge, and little above it; interface energies 20% too high put
+    its peak at +4.9%, 20% too low at -14.4%."""
     t = cls(els.params(test, "fast"))
     p_c, d_c = t.theory["CBT"].peak
     rows = t.static_crack_growth(breaks=400, until=1.05 * d_c)
     s = quasistatic.summary(t, rows)
-    assert s["first_primary_error"] == pytest.approx(0, abs=tol_first)
-    assert s["peak_load_error"] == pytest.approx(0, abs=tol_peak)
+    assert first[0] < s["first_primary_error"] < first[1]
+    assert peak[0] < s["peak_load_error"] < peak[1]
     if test == "FRMM":
         assert s["mode_mixity"] == pytest.approx(4 / 3, rel=0.15)
     else:

@@ -161,9 +161,10 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
     interface area per particle, so that *interface.kn* and the fracture energies act per unit
     area of interface. Seven-bond: a lower particle away from the edges has 6 softening bonds
     and G_c = G_1 + 6 G_i (Eqs. 11-12, mode I and mode II alike). A particle at an edge of the
-    specimen or at the pre-crack front has m < 6; its softening bonds then take
-    G_i' = 6 G_i / m, so that every particle's share of interface still releases G_c per unit
-    area while the primary bonds stay uniform. With ``interface.split = 'energy'`` (default) G_i are the
+    specimen has m < 6; its softening bonds then take G_i' = 6 G_i / m, so that every
+    particle's share of interface still releases G_c per unit area while the primary bonds
+    stay uniform. At the pre-crack front the bonds that would span the pre-crack are crack,
+    not a missing share: the front's remaining softening bonds keep the regular value. With ``interface.split = 'energy'`` (default) G_i are the
     corrected softening energies of ``delam.split.corrected``.
 
     *groups*: ``{name: (xmin, xmax, arm)}`` with arm ``'lower'``, ``'upper'`` or ``'both'``;
@@ -272,8 +273,12 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
         upper_pairs = np.concatenate([uf, um])
         soft = np.concatenate([np.stack([lower_pairs[:, 0], upper_pairs[:, 1]], 1),
                                np.stack([lower_pairs[:, 1], upper_pairs[:, 0]], 1)])
-        soft = soft[np.minimum(pos[soft[:, 0], 0], pos[soft[:, 1], 0]) >= a0]
+        # A cell at the specimen's edge has m < 6 softening bonds and gives each 6/m of its
+        # share, so that its area still releases G_c. Counted before the pre-crack is cut: the
+        # bonds a front cell loses to it span the crack, whose area releases nothing.
         count = np.bincount(soft[:, 0], minlength=len(pos))[soft[:, 0]]
+        intact = np.minimum(pos[soft[:, 0], 0], pos[soft[:, 1], 0]) >= a0
+        soft, count = soft[intact], count[intact]
         for m in np.unique(count):
             name = "softening" if m == 6 else f"softening{m}"
             lam.roles[name] = role("softening", interface.kn * a_p, ks * a_p, mult, GIc=6 * gi / m,
