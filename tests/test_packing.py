@@ -191,7 +191,8 @@ def test_block_of_lattice_has_the_ply_moduli():
 BAD = [dict(length=0), dict(length=-1), dict(width=0), dict(arm_thickness=float("nan")), dict(layers=0),
        dict(a0=-1e-3), dict(a0=1.0), dict(interface=Interface(A=0)), dict(interface=Interface(A=-1)),
        dict(interface=Interface(model="three-bond")), dict(interface=Interface(kn=-1)),
-       dict(interface=Interface(GIc=0)), dict(ply=Ply(E1=-1)), dict(ply=Ply(G12=10e9))]
+       dict(interface=Interface(GIc=0)), dict(interface=Interface(friction=-0.1)),
+       dict(interface=Interface(friction=float("nan"))), dict(ply=Ply(E1=-1)), dict(ply=Ply(G12=10e9))]
 
 
 @pytest.mark.parametrize("bad", BAD, ids=lambda b: next(iter(b)) + "=" + repr(next(iter(b.values())))[:25])
@@ -201,6 +202,15 @@ def test_bad_input_names_the_parameter(bad):
     key = next(iter(bad))
     with pytest.raises(ValueError) as err:
         packing.generate(**args)
-    inner = {"interface": ("A", "model", "kn", "GIc"), "ply": ("E1", "G12")}.get(key)
+    inner = {"interface": ("A", "model", "kn", "GIc", "friction"), "ply": ("E1", "G12")}.get(key)
     assert (key in str(err.value)) or any(k in str(err.value) for k in inner or ())
     assert len(O.bodies) == 0
+
+
+def test_crack_face_friction_reaches_the_contacts():
+    """The interface's friction coefficient is the one a crack-face contact gets (Ip2 takes the
+    material's friction angle)."""
+    packing.generate(length=12 * D, width=4 * D, arm_thickness=3 * D, layers=3, a0=4 * D, ply=PLY,
+                     interface=Interface(friction=0.45))
+    bond = next(i for i in O.interactions if i.phys.role.name == "primary")
+    assert bond.phys.tangensOfFrictionAngle == pytest.approx(0.45, rel=1e-12)

@@ -42,6 +42,7 @@ class DCBParams:
     B: float = 8.0
     kn: float = 1.2e12             # Pa/m, interface stiffness
     split: str = "energy"
+    friction: float = 0.3          # Coulomb friction coefficient of touching crack faces [-]
     rate: float = 0.1              # m/s, opening rate of the two load points together
     damping: float = 0.0           # NewtonIntegrator local damping [-]
     target: float = 12e-3          # m, final opening
@@ -129,7 +130,8 @@ class DCB:
         self.lam = packing.generate(
             p.length, model_width, self.h, layers=p.layers, a0=self.x_load + p.a0,
             ply=Ply(p.E1, p.E2, p.G12, p.density),
-            interface=Interface(model=p.model, kn=p.kn, GIc=p.GIc, GIIc=p.GIIc, A=p.A, B=p.B, split=p.split),
+            interface=Interface(model=p.model, kn=p.kn, GIc=p.GIc, GIIc=p.GIIc, A=p.A, B=p.B, split=p.split,
+                                friction=p.friction),
             groups=self._groups(), damping=p.damping)
         self.scale = p.width / model_width
         if p.density_scaling != 1:

@@ -45,6 +45,8 @@ class Interface:
     *split*: ``energy`` (default) gives the softening bonds the fracture energies for which pure
     opening and pure sliding release 6 G_i per particle (``delam.split.corrected``); ``paper``
     gives them G_i itself (Eqs. 11-12 as published).
+    *friction*: Coulomb friction coefficient of crack faces that touch after their bonds broke
+    (and over the pre-crack) [-].
     """
     model: str = "seven-bond"
     kn: float = 1.2e12
@@ -54,6 +56,7 @@ class Interface:
     A: float = 4.0
     B: float = 8.0
     split: str = "energy"
+    friction: float = 0.3
 
 
 @dataclass
@@ -134,6 +137,8 @@ def _check_inputs(length, width, arm_thickness, layers, a0, ply, interface):
         raise ValueError(f"interface.B must be finite, got {interface.B!r}")
     if interface.split not in ("energy", "paper"):
         raise ValueError(f"interface.split must be 'energy' or 'paper', got {interface.split!r}")
+    if not (isinstance(interface.friction, (int, float)) and 0 <= interface.friction < math.inf):
+        raise ValueError(f"interface.friction must be a coefficient >= 0, got {interface.friction!r}")
     return d
 
 
@@ -215,7 +220,7 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
     stiff = ply_stiffness(ply.E1, ply.E2, ply.G12, d, volume_per_area=volume / d ** 2)
     lam.stiffness = stiff
     r = d / 2
-    mat = O.materials[O.materials.append(ParallelBondMat(young=ply.E2, poisson=0.3, frictionAngle=math.atan(0.3),
+    mat = O.materials[O.materials.append(ParallelBondMat(young=ply.E2, poisson=0.3, frictionAngle=math.atan(interface.friction),
                                              density=ply.density * volume / (math.pi * d ** 3 / 6),
                                              label="ply"))]
     O.engines, lam.ip2, lam.law = bond_engines(moments=True, damping=damping)
