@@ -76,7 +76,7 @@ QUASI_STATIC_RATIO = 0.02
 #: interface on a shorter specimen (L = 100 mm, a0 = 30 mm: its arms' first bending period is
 #: 0.36 ms instead of 1 ms) sliced to two rows of particles, opened at 0.5 m/s with local damping
 #: 0.2 (about 39 bending periods over the run) and the tip-energy correction: a real DCB against
-#: LEFM in about 4 minutes (the peak is about 3.5% above its quasi-static limit at 0.5 m/s, 17%
+#: LEFM in about 4 minutes (the peak is about 5% above its quasi-static limit at 0.5 m/s, 17%
 #: at 1 m/s). ``accurate`` is the same at 0.3 m/s. Their errors against LEFM are in the README.
 PRESETS = {
     "paper": {},
