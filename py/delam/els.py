@@ -20,9 +20,9 @@ unbreakable ELS at 0.5 m/s stays within 0.9% of it up to 13 mm.
 
 Tip-energy correction (``tip_correction``): on for FRMM, off for ELS. The quasi-static crack growth
 of the full-size slices (``DCB.static_crack_growth``) gives the ELS peak 0.9% above CBT without it
-(-6.2% with it: in mode II the softening bonds ahead of the tip break first, so the cell the
-correction measures is not the one that releases the crack), and the FRMM peak 21.4% above
-CBT without it and 8.5% with it.
+(-4.8% with it: in mode II the softening bonds ahead of the tip break first, so the cell the
+correction measures is not the one that releases the crack), and the FRMM peak 7.1% above
+CBT without it and 4.3% below it with it.
 """
 import math
 from dataclasses import dataclass, replace
