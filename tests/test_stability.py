@@ -138,21 +138,28 @@ def test_one_and_two_threads_give_the_same_run(tmp_path):
         assert np.array_equal(out[1][key], out[2][key]), key
 
 
-def test_density_scaling_keeps_the_quasi_static_peak():
-    """Masses x4 (time step x2, half the steps) at the same opening rate: the peak load stays
-    within 2% of the unscaled run while the kinetic energy stays below QUASI_STATIC_RATIO of the
-    strain energy up to the first break (the ratio the accuracy map reports)."""
-    peaks, ratios, steps = [], [], []
+def test_density_scaling_keeps_the_quasi_static_initiation():
+    """Masses x4 (time step x2, half the steps) at the same opening rate: both runs break their
+    first primary bond within 2% of the lattice's static one (sequential statics),
+    and the kinetic energy stays below QUASI_STATIC_RATIO of the strain energy up to the first
+    break (the ratio the accuracy map reports). After the first break the load of a brittle
+    lattice overshoots for a while (inertia; more with more mass), so the test compares the
+    initiation, not the running maximum."""
+    firsts, ratios, steps = [], [], []
     for scaling in (1.0, 4.0):
         p = dcb.params("paper", **SMALL, rate=0.5, damping=0.1, target=1.6e-3, interval=50, density_scaling=scaling)
         t = dcb.DCB(p)
+        rows = t.static_crack_growth(breaks=60, until=p.target)
+        static = rows[rows[:, 3] == 1][0, 1]  # the first primary bond's critical load
         from delam import runner
         rec = runner.Recorder(t, interval=p.interval, quiet=True)
         runner.run()
         table = rec.table
-        peaks.append(t.smoothed(table[:, 1]).max())
+        first = np.nonzero(table[:, 4] > 0)[0][0]
+        firsts.append(table[first, 1])
         ratios.append(t.kinetic_ratio(table))
         steps.append(O.iter)
     assert steps[1] < 0.6 * steps[0]
-    assert peaks[1] == pytest.approx(peaks[0], rel=0.02)
+    assert firsts[0] == pytest.approx(static, rel=0.02)
+    assert firsts[1] == pytest.approx(static, rel=0.02)
     assert max(ratios) < QUASI_STATIC_RATIO, ratios
