@@ -169,8 +169,9 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
     specimen has m < 6; its softening bonds then take G_i' = 6 G_i / m, so that every
     particle's share of interface still releases G_c per unit area while the primary bonds
     stay uniform. At the pre-crack front the bonds that would span the pre-crack are crack,
-    not a missing share: the front's remaining softening bonds keep the regular value. With ``interface.split = 'energy'`` (default) G_i are the
-    corrected softening energies of ``delam.split.corrected``.
+    not a missing share: the front's remaining softening bonds keep the regular value. With
+    ``interface.split = 'energy'`` (default) G_i are the corrected softening energies of
+    ``delam.split.corrected``.
 
     *groups*: ``{name: (xmin, xmax, arm)}`` with arm ``'lower'``, ``'upper'`` or ``'both'``;
     particles with xmin <= x <= xmax in that arm form the group (index array in
@@ -220,9 +221,10 @@ def generate(length, width, arm_thickness, layers=3, a0=0.0, ply=Ply(), interfac
     stiff = ply_stiffness(ply.E1, ply.E2, ply.G12, d, volume_per_area=volume / d ** 2)
     lam.stiffness = stiff
     r = d / 2
-    mat = O.materials[O.materials.append(ParallelBondMat(young=ply.E2, poisson=0.3, frictionAngle=math.atan(interface.friction),
-                                             density=ply.density * volume / (math.pi * d ** 3 / 6),
-                                             label="ply"))]
+    mat = O.materials[O.materials.append(ParallelBondMat(young=ply.E2, poisson=0.3,
+                                                         frictionAngle=math.atan(interface.friction),
+                                                         density=ply.density * volume / (math.pi * d ** 3 / 6),
+                                                         label="ply"))]
     O.engines, lam.ip2, lam.law = bond_engines(moments=True, damping=damping)
 
     def role(name, k_n, k_s, multiplier=1.0, moments=False, GIc=math.inf, GIIc=math.inf, label=None):
