@@ -94,3 +94,18 @@ def test_bad_parameters_name_the_field(bad):
     key = next(iter(bad))
     with pytest.raises(ValueError, match=key if key != "model" else "model"):
         dcb.DCB(dcb.params("fast", **bad))
+
+
+def test_slow_down_switches_the_rate_at_its_displacement():
+    """With slow_from, the load line moves at rate up to slow_from and at slow_rate after: the
+    run to the target takes slow_from / rate + (target - slow_from) / slow_rate of time."""
+    p = dcb.params("paper", layers=2, model_width=2 * 0.54e-3, length=0.03, a0=0.01, rate=0.5, damping=0.1,
+                   target=0.6e-3, interval=50, slow_from=0.3e-3, slow_rate=0.25)
+    t = dcb.DCB(p)
+    runner.Recorder(t, interval=p.interval, quiet=True)
+    runner.run()
+    assert O.time == pytest.approx(0.3e-3 / 0.5 + 0.3e-3 / 0.25, rel=0.02)
+    assert O.iter == pytest.approx(t.steps, rel=0.02)
+    assert [O.bodies[i].state.vel[2] for i in t.upper] == pytest.approx([0.125] * len(t.upper))
+    with pytest.raises(ValueError, match="slow_rate"):
+        dcb.DCB(dcb.params("fast", slow_from=1e-3, slow_rate=0.0))

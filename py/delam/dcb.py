@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from yade import O, utils
+from yade.wrapper import PyRunner
 
 from delam import engines, lefm, packing, runner
 from delam.packing import Interface, Ply
@@ -44,6 +45,8 @@ class DCBParams:
     split: str = "energy"
     friction: float = 0.3          # Coulomb friction coefficient of touching crack faces [-]
     rate: float = 0.1              # m/s, opening rate of the two load points together
+    slow_from: float = None        # m, load-point displacement from which the rate is slow_rate (None: one rate)
+    slow_rate: float = None        # m/s, the rate from slow_from on
     damping: float = 0.0           # NewtonIntegrator local damping [-]
     target: float = 12e-3          # m, final opening
     dt_safety: float = 0.6         # fraction of sqrt(m/k) (packing.stable_dt)
@@ -102,6 +105,9 @@ def check_params(p):
         check_positive("model_width", p.model_width)
         if p.model_width > p.width:
             raise ValueError(f"model_width ({p.model_width}) must not exceed width ({p.width})")
+    if p.slow_from is not None:
+        check_positive("slow_from", p.slow_from)
+        check_positive("slow_rate", p.slow_rate)
     if not 0 <= p.damping < 1:
         raise ValueError(f"damping must lie in [0, 1), got {p.damping!r}")
     if p.dt_safety > 1.4:
@@ -161,6 +167,27 @@ class DCB:
         self.theory = {c: self._theory(corrected=(c == "CBT")) for c in ("SBT", "CBT")}
         if p.vtk:
             self._add_vtk()
+        if p.slow_from is not None:
+            import builtins
+            builtins.delam_test = self
+            self._slow_runner = PyRunner(iterPeriod=p.interval, command="delam_test.slow_down()")
+            O.engines = O.engines + [self._slow_runner]
+
+    @property
+    def steps(self):
+        """Steps the run takes to the target displacement."""
+        p = self.p
+        if p.slow_from is None or p.slow_from >= p.target:
+            return p.target / p.rate / O.dt
+        return (p.slow_from / p.rate + (p.target - p.slow_from) / p.slow_rate) / O.dt
+
+    def slow_down(self):
+        """From ``slow_from`` on, move the load line at ``slow_rate`` instead of ``rate``: the
+        elastic loading goes fast, the crack grows slowly (checked every ``interval`` steps)."""
+        if self.displacement() >= self.p.slow_from:
+            for i in getattr(self, "loaded", self.upper + self.lower):
+                O.bodies[i].state.vel = O.bodies[i].state.vel * (self.p.slow_rate / self.p.rate)
+            self._slow_runner.dead = True
 
     # --- what differs between the tests ------------------------------------------------------
     def _groups(self):
@@ -257,7 +284,6 @@ class DCB:
 
     def _add_vtk(self):
         from yade import export
-        from yade.wrapper import PyRunner
         import builtins
         self._vtk, self._vtk_count = export.VTKExporter(self.p.vtk), 0
         builtins.delam_test = self
@@ -448,7 +474,7 @@ def run_dcb(p, prefix="dcb", quiet=False, test_class=None):
     rec = runner.Recorder(test, interval=p.interval, quiet=quiet)
     if not quiet:
         print(f"{test.name}: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
-              f"{p.target / p.rate / O.dt:.3g} steps to {p.target * 1e3:g} mm", flush=True)
+              f"{test.steps:.3g} steps to {p.target * 1e3:g} mm", flush=True)
     runner.run()
     wall = time.time() - t0
     table = rec.table

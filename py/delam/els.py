@@ -11,7 +11,7 @@ broken bond or a new contact is a frictional crack-face contact (Coulomb frictio
 loaded particles, the load the force on them, scaled to the specimen's width.
 
 Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 steps). The
-``fast`` presets use 0.2 m/s with local damping 0.3. In the full-size runs at 0.2 m/s the load
+``fast`` presets use 0.2 m/s with local damping 0.3, the ELS's 0.1 m/s from 14 mm on (``ELS_FAST``). In the full-size runs at 0.2 m/s the load
 before the first break is the lattice's linear statics times the elastica's geometric stiffening
 (``ELS.geometric_stiffening``) within 0.4% (ELS: 1.005, 1.007, 1.010 at 2, 6 and 8 mm against
 1.001, 1.005, 1.009; FRMM: 1.005, 1.018, 1.024 at 2, 10 and 12 mm against 1.001, 1.017, 1.024),
@@ -68,6 +68,11 @@ PRESETS = {
 #: The tip-energy correction is on for FRMM, off for ELS (see the module docstring).
 FRMM_DEFAULTS = dict(a0=0.045, A=1.0, B=2.0, target=15e-3)
 FRMM_FAST = dict(tip_correction=True)
+#: The ELS's crack grows fast for its opening (a0/L = 0.571, near CBT's 0.55 limit of stable
+#: growth), and each brittle break steps the load up for a while (inertia): at 0.2 m/s the load
+#: rises 6.1% above the first primary break's, at 0.1 m/s 2.8% (full size, continued from 14 mm).
+#: So the ``fast`` ELS moves at 0.2 m/s to 14 mm (93% of CBT's 15.0 mm initiation) and at 0.1 m/s on.
+ELS_FAST = dict(slow_from=14e-3, slow_rate=0.1)
 
 
 def params(test="ELS", preset="fast", **overrides):
@@ -76,8 +81,8 @@ def params(test="ELS", preset="fast", **overrides):
         raise ValueError(f"preset must be one of {sorted(PRESETS)}, got {preset!r}")
     if test not in ("ELS", "FRMM"):
         raise ValueError(f"test must be 'ELS' or 'FRMM', got {test!r}")
-    base = {**(FRMM_DEFAULTS if test == "FRMM" else {}), **PRESETS[preset],
-            **(FRMM_FAST if test == "FRMM" and preset == "fast" else {})}
+    fast = (FRMM_FAST if test == "FRMM" else ELS_FAST) if preset == "fast" else {}
+    base = {**(FRMM_DEFAULTS if test == "FRMM" else {}), **PRESETS[preset], **fast}
     return replace(ELSParams(), **{**base, **overrides})
 
 
