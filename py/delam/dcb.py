@@ -168,10 +168,21 @@ class DCB:
         if p.vtk:
             self._add_vtk()
         if p.slow_from is not None:
-            import builtins
-            builtins.delam_test = self
-            self._slow_runner = PyRunner(iterPeriod=p.interval, command="delam_test.slow_down()")
-            O.engines = O.engines + [self._slow_runner]
+            self._slow_runner = self._add_runner("slow_down", p.interval)
+
+    def _add_runner(self, method, period):
+        """Append a PyRunner calling this test's *method* every *period* steps (PyRunner commands
+        run in YADE's builtins namespace, so the test is put there); returns the engine."""
+        import builtins
+        builtins.delam_test = self
+        runner_engine = PyRunner(iterPeriod=period, command=f"delam_test.{method}()")
+        O.engines = O.engines + [runner_engine]
+        return runner_engine
+
+    @property
+    def loaded(self):
+        """Ids of the load lines' particles, the pins the run moves."""
+        return self.upper + self.lower
 
     @property
     def steps(self):
@@ -185,7 +196,7 @@ class DCB:
         """From ``slow_from`` on, move the load line at ``slow_rate`` instead of ``rate``: the
         elastic loading goes fast, the crack grows slowly (checked every ``interval`` steps)."""
         if self.displacement() >= self.p.slow_from:
-            for i in getattr(self, "loaded", self.upper + self.lower):
+            for i in self.loaded:
                 O.bodies[i].state.vel = O.bodies[i].state.vel * (self.p.slow_rate / self.p.rate)
             self._slow_runner.dead = True
 
@@ -273,8 +284,7 @@ class DCB:
         strain energy 1/2 P delta of the model (P the running median), over the loading from 30% of
         the displacement of the first break up to it: below QUASI_STATIC_RATIO the loading is
         quasi-static."""
-        moved = getattr(self, "loaded", self.upper + self.lower)
-        own = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel[2] ** 2 for i in moved)
+        own = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel[2] ** 2 for i in self.loaded)
         disp, broken = table[:, 0] * 1e-3, table[:, 4] + table[:, 5]
         load = self.smoothed(table[:, 1]) / self.scale
         before = broken == 0
@@ -284,10 +294,8 @@ class DCB:
 
     def _add_vtk(self):
         from yade import export
-        import builtins
         self._vtk, self._vtk_count = export.VTKExporter(self.p.vtk), 0
-        builtins.delam_test = self
-        O.engines = O.engines + [PyRunner(iterPeriod=self.p.vtk_interval, command="delam_test.write_vtk()")]
+        self._add_runner("write_vtk", self.p.vtk_interval)
 
     def write_vtk(self):
         """VTK files for ParaView: spheres (arm, z-displacement), the bonds (role id, intact or

@@ -11,8 +11,9 @@ broken bond or a new contact is a frictional crack-face contact (Coulomb frictio
 loaded particles, the load the force on them, scaled to the specimen's width.
 
 Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 steps). The
-``fast`` presets use 0.2 m/s with local damping 0.3, the ELS's 0.1 m/s from 14 mm on (``ELS_FAST``). In the full-size runs at 0.2 m/s the load
-before the first break is the lattice's linear statics times the elastica's geometric stiffening
+``fast`` presets use 0.2 m/s with local damping 0.3, the ELS's 0.1 m/s from 14 mm on
+(``ELS_FAST``). In the full-size runs at 0.2 m/s the load before the first break is the
+lattice's linear statics times the elastica's geometric stiffening
 (``ELS.geometric_stiffening``) within 0.4% (ELS: 1.005, 1.007, 1.010 at 2, 6 and 8 mm against
 1.001, 1.005, 1.009; FRMM: 1.005, 1.018, 1.024 at 2, 10 and 12 mm against 1.001, 1.017, 1.024),
 and the kinetic energy stays under 0.13% (ELS) and 0.07% (FRMM) of the strain energy. An
@@ -105,6 +106,7 @@ class ELS(dcb.DCB):
 
     @property
     def loaded(self):
+        """Ids of the loaded arms' pins."""
         return self.upper + (self.lower if "lower" in self.loaded_arms else [])
 
     @property
