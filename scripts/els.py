@@ -10,8 +10,8 @@ A = 1, B = 8. Boundary conditions: the uncracked end clamped, the load line of b
 pushed down together, the crack faces in frictional contact.
 
 PRESET: ``fast`` (default: a two-row slice scaled to the width, 0.2 m/s to 14 mm and 0.1 m/s
-on, damping 0.3, to 17 mm) or ``paper`` (the full width at 0.1 m/min). Any ELSParams field can be a column of a
-yade-batch table. Outputs: OUT.csv, OUT-breaks.csv, OUT.png and a summary line.
+on, damping 0.3, to 17 mm) or ``paper`` (the full width at 0.1 m/min). Any ELSParams field can
+be a column of a yade-batch table. Outputs: OUT.csv, OUT-breaks.csv, OUT.png and a summary line.
 """
 from delam import els
 

@@ -55,3 +55,9 @@ def test_hinge_turns_freely_at_large_deflection():
     theory = t.geometric_stiffening(0.95 * t.target)
     assert theory > 1.015
     assert dem == pytest.approx(theory, abs=0.015)
+
+
+@pytest.mark.parametrize("margin", [-1e-3, float("nan"), "5 mm"])
+def test_bad_contact_margin_names_the_field(margin):
+    with pytest.raises(ValueError, match="contact_margin"):
+        els.ELS(els.params("ELS", "fast", contact_margin=margin))

@@ -36,6 +36,17 @@ def check_positive(name, value):
     return float(value)
 
 
+def check_non_negative(name, value):
+    """Raise ValueError naming *name* unless *value* is a finite number >= 0."""
+    try:
+        ok = math.isfinite(value) and value >= 0
+    except TypeError:
+        ok = False
+    if not ok:
+        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+    return float(value)
+
+
 def ply_stiffness(E1, E2, G12, d, volume_per_area=None):
     """Bond stiffnesses reproducing E1, E2 = E3 and G12 = G13 of a transversely isotropic ply.
 

@@ -14,10 +14,10 @@ Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset, about 6 x 10^8 
 ``fast`` presets use 0.2 m/s with local damping 0.3, the ELS's 0.1 m/s from 14 mm on
 (``ELS_FAST``). In the full-size runs at 0.2 m/s the load before the first break is the
 lattice's linear statics times the elastica's geometric stiffening
-(``ELS.geometric_stiffening``) within 0.4% (ELS: 1.005, 1.007, 1.010 at 2, 6 and 8 mm against
-1.001, 1.005, 1.009; FRMM: 1.005, 1.018, 1.024 at 2, 10 and 12 mm against 1.001, 1.017, 1.024),
-and the kinetic energy stays under 0.13% (ELS) and 0.07% (FRMM) of the strain energy. An
-unbreakable ELS at 0.5 m/s stays within 0.9% of it up to 13 mm.
+(``ELS.geometric_stiffening``): FRMM 1.002, 1.008, 1.013, 1.020 at 2, 6, 8 and 10 mm against
+1.001, 1.006, 1.010, 1.017; the ELS within its arms' vibration (0.99-1.03). The kinetic energy
+stays under 0.19% (ELS) and 0.07% (FRMM) of the strain energy. An unbreakable ELS at 0.5 m/s
+stays within 0.9% of statics times elastica up to 13 mm.
 
 Tip-energy correction (``tip_correction``): on for FRMM, off for ELS. The quasi-static crack growth
 of the full-size slices (``DCB.static_crack_growth``) gives the ELS peak 0.9% above CBT without it
@@ -33,6 +33,7 @@ from yade import O
 from yade.wrapper import Bo1_Sphere_Aabb, InsertionSortCollider
 
 from delam import dcb, elastica, lefm, packing
+from delam.calibration import check_non_negative
 
 ELS_STRENGTH = 48e6  # Pa, the paper's interfacial strength: k = tau^2 / (2 G_IIC) (Eq. 9)
 
@@ -72,7 +73,8 @@ FRMM_FAST = dict(tip_correction=True)
 #: The ELS's crack grows fast for its opening (a0/L = 0.571, near CBT's 0.55 limit of stable
 #: growth), and each brittle break steps the load up for a while (inertia): at 0.2 m/s the load
 #: rises 6.1% above the first primary break's, at 0.1 m/s 2.8% (full size, continued from 14 mm).
-#: So the ``fast`` ELS moves at 0.2 m/s to 14 mm (93% of CBT's 15.0 mm initiation) and at 0.1 m/s on.
+#: So the ``fast`` ELS moves at 0.2 m/s to 14 mm (93% of CBT's 15.0 mm initiation) and at
+#: 0.1 m/s from there.
 ELS_FAST = dict(slow_from=14e-3, slow_rate=0.1)
 
 
@@ -96,8 +98,7 @@ class ELS(dcb.DCB):
     direction = -1.0
 
     def __init__(self, p):
-        if not (isinstance(p.contact_margin, (int, float)) and 0 <= p.contact_margin < math.inf):
-            raise ValueError(f"contact_margin must be a length >= 0 [m], got {p.contact_margin!r}")
+        check_non_negative("contact_margin", p.contact_margin)
         super().__init__(p)
 
     def _groups(self):

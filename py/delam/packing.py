@@ -13,7 +13,7 @@ from yade import O
 from yade.wrapper import LatticeBuilder, ParallelBondMat, ParallelBondRole
 
 from delam import split
-from delam.calibration import check_positive, ply_stiffness
+from delam.calibration import check_non_negative, check_positive, ply_stiffness
 from delam.engines import bond_engines
 
 SQRT3 = math.sqrt(3.0)
@@ -137,8 +137,7 @@ def _check_inputs(length, width, arm_thickness, layers, a0, ply, interface):
         raise ValueError(f"interface.B must be finite, got {interface.B!r}")
     if interface.split not in ("energy", "paper"):
         raise ValueError(f"interface.split must be 'energy' or 'paper', got {interface.split!r}")
-    if not (isinstance(interface.friction, (int, float)) and 0 <= interface.friction < math.inf):
-        raise ValueError(f"interface.friction must be a coefficient >= 0, got {interface.friction!r}")
+    check_non_negative("interface.friction", interface.friction)
     return d
 
 
