@@ -109,3 +109,5 @@ def test_slow_down_switches_the_rate_at_its_displacement():
     assert [O.bodies[i].state.vel[2] for i in t.upper] == pytest.approx([0.125] * len(t.upper))
     with pytest.raises(ValueError, match="slow_rate"):
         dcb.DCB(dcb.params("fast", slow_from=1e-3, slow_rate=0.0))
+    with pytest.raises(ValueError, match="slow_rate"):
+        dcb.DCB(dcb.params("fast", slow_rate=0.1))

@@ -108,6 +108,8 @@ def check_params(p):
     if p.slow_from is not None:
         check_positive("slow_from", p.slow_from)
         check_positive("slow_rate", p.slow_rate)
+    elif p.slow_rate is not None:
+        raise ValueError(f"slow_rate ({p.slow_rate}) needs slow_from, the displacement it starts at")
     if not 0 <= p.damping < 1:
         raise ValueError(f"damping must lie in [0, 1), got {p.damping!r}")
     if p.dt_safety > 1.4:
