@@ -54,6 +54,17 @@ def test_reduced_dcb_run(model):
         assert np.allclose(released / a_p, 643.0, rtol=0.02)
 
 
+def test_summary_line_says_when_the_run_has_no_propagation_branch():
+    """A run that ends before 1.3 x its peak displacement (the ELS to 17 mm) has no propagation
+    RMS: the summary says so instead of printing nan; a finite one is printed in percent."""
+    s = dict(name="ELS", peak_load=175.5, peak_displacement=14.67, peak_load_error=0.067,
+             peak_displacement_error=-0.023, stiffness=11.65, stiffness_error=0.063,
+             propagation_rms=math.nan, wall=4154.0, steps=5613001, particles=2952, bonds=9123)
+    line = dcb.summary_line(s)
+    assert "nan" not in line and "propagation RMS n/a" in line and "+6.7% load" in line
+    assert "propagation RMS 6.6%," in dcb.summary_line(dict(s, propagation_rms=0.066))
+
+
 @pytest.mark.parametrize("layers,tol", [(2, 0.12), (4, 0.05)])
 def test_tip_correction_brings_initiation_to_lefm(layers, tol):
     """With the interface energies scaled by the lattice's tip energy share, the first bond of the

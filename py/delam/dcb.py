@@ -496,10 +496,12 @@ def run_dcb(p, prefix="dcb", quiet=False, test_class=None):
 
 def summary_line(s):
     """One line: peak, its deviation from CBT, stiffness, propagation RMS, wall time, steps, sizes."""
+    rms = (f"{100 * s['propagation_rms']:.1f}%" if math.isfinite(s["propagation_rms"])
+           else "n/a (the run ends before 1.3 x the peak displacement)")
     return (f"{s.get('name', 'DCB')} summary: peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
-            f"propagation RMS {100 * s['propagation_rms']:.1f}%, wall {s['wall']:.0f} s, {s['steps']} steps, "
+            f"propagation RMS {rms}, wall {s['wall']:.0f} s, {s['steps']} steps, "
             f"{s['particles']} particles, {s['bonds']} bonds")
 
 
