@@ -10,7 +10,8 @@ opening rate, local damping, density (mass) scaling, time-step safety factor, re
 layers, model width. A slow, damped run is the converged reference; the same with 4 layers is the
 convergence in layers. Each case runs in its own
 yade (*jobs* at a time, default 2, one thread each) and is compared with the reference and with CBT
-LEFM: peak load, propagation-branch RMS (from 1.3 x the reference's peak displacement to the end),
+LEFM: peak load, propagation-branch RMS (from 1.3 x the reference's peak displacement to the end;
+the load smoothed over the same time, ``SMOOTHING``, in every case),
 largest kinetic-to-strain energy ratio before the first break (``DCB.kinetic_ratio``; below
 ``dcb.QUASI_STATIC_RATIO`` the loading is quasi-static). Writes bench_accuracy.md, .csv and .png
 (error against wall time, Pareto front marked) in the working directory; the cases' CSVs, plots and
@@ -46,6 +47,7 @@ CASES = {
     "4 layers, 0.25 m/s": dict(LADDER, layers=4, rate=0.25),
     "4-row slice": dict(LADDER, model_width=4 * 0.54e-3),
 }
+REFERENCE = next(iter(CASES))
 OUT = "bench_accuracy"
 
 
@@ -62,16 +64,37 @@ def worker(name, overrides):
     print("CASE " + json.dumps(dict(s, case=name)), flush=True)
 
 
-def smoothed_curve(path):
-    from delam.dcb import DCB
+#: Running-median window [s] for every case's load, in the specimen's own time: the same for knobs
+#: that change only the time between samples (time step, rate), sqrt(s) times longer with the mass
+#: scaled by s (its vibrations are that much slower). The summary line's 9 samples of 500 steps are
+#: 98 us in the reference and 148 us in the presets, and would make the time step look like a knob.
+SMOOTHING = 100e-6
+
+
+def smoothed_curve(name, path):
+    """(displacement [mm], load [N] as a running median over SMOOTHING) of a case's CSV."""
+    from delam import dcb
+    from delam.runner import COLUMNS
     t = np.loadtxt(path, delimiter=",", skiprows=1)
-    return t[:, 0], DCB.smoothed(t[:, 1])
+    time_column = [column for column, _ in COLUMNS].index("time")
+    span = SMOOTHING * math.sqrt(dcb.params("fast", **CASES[name]).density_scaling)
+    window = max(1, round(span / np.median(np.diff(t[:, time_column])))) | 1
+    return t[:, 0], dcb.DCB.smoothed(t[:, 1], window)
 
 
-def against_reference(case_csv, ref_csv):
+def against_cbt(name, csv):
+    """(peak error, propagation RMS) of a case's smoothed curve against its CBT LEFM."""
+    from delam import dcb, lefm
+    p = dcb.params("fast", **CASES[name])
+    cbt = lefm.DCB(p.E1, p.E2, p.G12, p.thickness / 2, p.width, p.a0, p.GIc, corrected=True)
+    s = dcb.against_theory(cbt, p.length, *smoothed_curve(name, csv))
+    return s["peak_load_error"], s["propagation_rms"]
+
+
+def against_reference(name, case_csv, ref_csv):
     """(peak error, propagation RMS) of a case against the reference run."""
-    d, p = smoothed_curve(case_csv)
-    dr, pr = smoothed_curve(ref_csv)
+    d, p = smoothed_curve(name, case_csv)
+    dr, pr = smoothed_curve(REFERENCE, ref_csv)
     k = int(np.argmax(pr))
     peak = p.max() / pr[k] - 1
     sel = (d >= 1.3 * dr[k]) & (d <= min(d[-1], dr[-1]))
@@ -125,10 +148,12 @@ def report():
     for k, name in enumerate(CASES):
         with open(os.path.join(OUT, f"case{k}.json")) as f:
             s = json.load(f)
-        peak_ref, rms_ref = against_reference(os.path.join(OUT, f"case{k}.csv"), ref_csv)
+        csv = os.path.join(OUT, f"case{k}.csv")
+        peak_ref, rms_ref = against_reference(name, csv, ref_csv)
+        peak_cbt, rms_cbt = against_cbt(name, csv)
         rows.append(dict(case=name, wall=s["wall"], steps=s["steps"], particles=s["particles"], bonds=s["bonds"],
-                         peak_vs_ref=peak_ref, rms_vs_ref=rms_ref, peak_vs_cbt=s["peak_load_error"],
-                         rms_vs_cbt=s["propagation_rms"], kinetic_ratio=s["kinetic_ratio"]))
+                         peak_vs_ref=peak_ref, rms_vs_ref=rms_ref, peak_vs_cbt=peak_cbt,
+                         rms_vs_cbt=rms_cbt, kinetic_ratio=s["kinetic_ratio"]))
     write(rows)
 
 

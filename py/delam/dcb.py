@@ -417,19 +417,8 @@ class DCB:
         return np.array([np.median(padded[k:k + window]) for k in range(len(load))])
 
     def against_cbt(self, disp, load):
-        """Peak load [N] and displacement [mm] of the curve (*disp* [mm], *load* [N]), their
-        deviations from CBT's peak, and the RMS deviation from the CBT propagation branch for
-        displacements from 1.3 x that at the peak."""
-        k = int(np.argmax(load))
-        p_peak, d_peak = load[k], disp[k]
-        cbt = self.theory["CBT"]
-        p_c, d_c = cbt.peak
-        prop = disp >= 1.3 * d_peak
-        ref = lefm.propagation_load_at(cbt, disp[prop] * 1e-3, self.p.length)
-        ok = np.isfinite(ref)
-        rms = math.sqrt(np.mean((load[prop][ok] / ref[ok] - 1) ** 2)) if np.any(ok) else math.nan
-        return dict(peak_load=p_peak, peak_displacement=d_peak, peak_load_error=p_peak / p_c - 1,
-                    peak_displacement_error=d_peak / (d_c * 1e3) - 1, propagation_rms=rms)
+        """``against_theory`` with this test's CBT: the curve's peak and propagation branch."""
+        return against_theory(self.theory["CBT"], self.p.length, disp, load)
 
     def summary(self, table, wall):
         """Peak (of the smoothed load), initial stiffness and propagation-branch RMS against CBT."""
@@ -476,6 +465,22 @@ class DCB:
         return path
 
 
+def against_theory(theory, a_max, disp, load):
+    """Peak load [N] and displacement [mm] of the curve (*disp* [mm], *load* [N]), their
+    deviations from the peak of an LEFM *theory* (``delam.lefm``, crack growing to *a_max* [m]),
+    and the RMS deviation from its propagation branch for displacements from 1.3 x that at the
+    peak (nan if the curve ends before)."""
+    k = int(np.argmax(load))
+    p_peak, d_peak = load[k], disp[k]
+    p_c, d_c = theory.peak
+    prop = disp >= 1.3 * d_peak
+    ref = lefm.propagation_load_at(theory, disp[prop] * 1e-3, a_max)
+    ok = np.isfinite(ref)
+    rms = math.sqrt(np.mean((load[prop][ok] / ref[ok] - 1) ** 2)) if np.any(ok) else math.nan
+    return dict(peak_load=p_peak, peak_displacement=d_peak, peak_load_error=p_peak / p_c - 1,
+                peak_displacement_error=d_peak / (d_c * 1e3) - 1, propagation_rms=rms)
+
+
 def run_dcb(p, prefix="dcb", quiet=False, test_class=None):
     """Build, run and post-process a DCB (or *test_class*, e.g. ``delam.els.ELS``); writes
     PREFIX.csv, PREFIX.png, PREFIX-breaks.csv and returns (test, table, summary dict)."""
@@ -505,4 +510,4 @@ def summary_line(s):
             f"{s['particles']} particles, {s['bonds']} bonds")
 
 
-__all__ = ["DCBParams", "PRESETS", "params", "DCB", "run_dcb", "summary_line"]
+__all__ = ["DCBParams", "PRESETS", "params", "DCB", "against_theory", "run_dcb", "summary_line"]
