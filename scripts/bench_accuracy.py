@@ -84,10 +84,9 @@ def smoothed_curve(name, path):
 
 def against_cbt(name, csv):
     """(peak error, propagation RMS) of a case's smoothed curve against its CBT LEFM."""
-    from delam import dcb, lefm
+    from delam import dcb
     p = dcb.params("fast", **CASES[name])
-    cbt = lefm.DCB(p.E1, p.E2, p.G12, p.thickness / 2, p.width, p.a0, p.GIc, corrected=True)
-    s = dcb.against_theory(cbt, p.length, *smoothed_curve(name, csv))
+    s = dcb.against_theory(dcb.dcb_theory(p, corrected=True), p.length, *smoothed_curve(name, csv))
     return s["peak_load_error"], s["propagation_rms"]
 
 

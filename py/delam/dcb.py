@@ -248,8 +248,7 @@ class DCB:
         held[6 * far], held[6 * far + 1] = True, True  # rigid modes (y is held at the load line)
 
     def _theory(self, corrected):
-        p = self.p
-        return lefm.DCB(p.E1, p.E2, p.G12, self.h, p.width, p.a0, p.GIc, corrected=corrected)
+        return dcb_theory(self.p, corrected)
 
     def _gap(self):
         z = lambda ids: np.mean([O.bodies[i].state.pos[2] for i in ids])
@@ -465,6 +464,11 @@ class DCB:
         return path
 
 
+def dcb_theory(p, corrected):
+    """LEFM of the DCB with parameters *p*: CBT if *corrected*, else SBT (``delam.lefm.DCB``)."""
+    return lefm.DCB(p.E1, p.E2, p.G12, p.thickness / 2, p.width, p.a0, p.GIc, corrected=corrected)
+
+
 def against_theory(theory, a_max, disp, load):
     """Peak load [N] and displacement [mm] of the curve (*disp* [mm], *load* [N]), their
     deviations from the peak of an LEFM *theory* (``delam.lefm``, crack growing to *a_max* [m]),
@@ -510,4 +514,4 @@ def summary_line(s):
             f"{s['particles']} particles, {s['bonds']} bonds")
 
 
-__all__ = ["DCBParams", "PRESETS", "params", "DCB", "against_theory", "run_dcb", "summary_line"]
+__all__ = ["DCBParams", "PRESETS", "params", "DCB", "dcb_theory", "against_theory", "run_dcb", "summary_line"]
