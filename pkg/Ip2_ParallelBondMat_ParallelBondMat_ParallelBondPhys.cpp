@@ -43,8 +43,8 @@ void Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys::bond(Interaction& int
 	phys->bendingMoment      = Vector3r::Zero();
 	phys->twistingMoment     = Vector3r::Zero();
 	const auto section       = role->section(geom->radius1, geom->radius2);
-	phys->kn                 = role->kn * section.area;
-	phys->ks                 = role->ks * section.area;
+	phys->kn                 = section.knA;
+	phys->ks                 = section.ksA;
 	if (auto* geom6 = dynamic_cast<ScGeom6D*>(geom)) {
 		Scene* scene = Omega::instance().getScene().get();
 		geom6->initRotations(*Body::byId(interaction.getId1(), scene)->state, *Body::byId(interaction.getId2(), scene)->state);

@@ -108,7 +108,7 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::go(shared_ptr<IGeom>& ig, shared_ptr<
 	}
 	const ParallelBondRole& role    = *phys.role;
 	const auto              section = role.section(geom.radius1, geom.radius2);
-	phys.kn                         = role.kn * section.area;
+	phys.kn                         = section.knA;
 	phys.ks                         = role.shearStiffness(section);
 	elasticForces(geom, phys, role, section);
 	const auto* geom6 = role.moments ? dynamic_cast<const ScGeom6D*>(&geom) : nullptr;

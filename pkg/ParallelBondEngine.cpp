@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 namespace yade {
 
@@ -98,6 +99,20 @@ void ParallelBondEngine::layout(size_t nBodies)
 	}
 	for (size_t id = 0; id < nBodies; id++)
 		scatterStart[id + 1] += scatterStart[id];
+	// bond types: one per (role, radius1, radius2); their constants are refreshed every step (refreshTypes)
+	std::map<std::tuple<int, Real, Real>, int> typeOf;
+	typeKeys.clear();
+	bondType.resize(n);
+	for (size_t b = 0; b < n; b++) {
+		const auto key   = std::make_tuple(role[b], radius1[b], radius2[b]);
+		auto       found = typeOf.find(key);
+		if (found == typeOf.end()) {
+			found = typeOf.emplace(key, int(typeKeys.size())).first;
+			typeKeys.push_back(key);
+		}
+		bondType[b] = found->second;
+	}
+	types.resize(typeKeys.size());
 	chunkForce.assign(offset, Vector3r::Zero());
 	chunkTorque.assign(offset, Vector3r::Zero());
 	layoutBodies = nBodies;
@@ -126,7 +141,7 @@ YADE_BOND_INLINE ParallelBondEngine::Kinematics ParallelBondEngine::kinematics(s
 }
 
 // Rotation of particle 1 relative to particle 2 since bonding, split into bending (vector) and twist, as ScGeom6D.
-Vector3r ParallelBondEngine::relativeRotation(size_t b, const Vector3r& n, Real& twist) const
+YADE_BOND_INLINE Vector3r ParallelBondEngine::relativeRotation(size_t b, const Vector3r& n, Real& twist) const
 {
 	Quaternionr delta(particles[id1[b]].ori * rotation0[b] * particles[id2[b]].ori.conjugate());
 	if (delta.w() < 0) delta.coeffs() *= -1; // the same rotation, with angle in [0, pi]
@@ -156,10 +171,11 @@ YADE_BOND_INLINE void ParallelBondEngine::applyForce(size_t b, const Kinematics&
 // equation is the role's (ParallelBondRole), as in the law functor.
 YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, Energies& e, Accumulator& acc)
 {
-	const ParallelBondRole& r  = *roleTable[role[b]];
-	const auto              s  = r.section(radius1[b], radius2[b]);
-	const Real              fn = r.normalForce(initialPenetration[b] - k.penetration, s);
-	Vector3r&               fs = shearForce[b];
+	const BondType&         type = types[bondType[b]];
+	const ParallelBondRole& r    = *type.role;
+	const auto              s    = type.section; // a copy: the stores below cannot alias it
+	const Real              fn   = r.normalForce(initialPenetration[b] - k.penetration, s);
+	Vector3r&               fs   = shearForce[b];
 	ParallelBondPhys::rotateShear(fs, k.orthonormalAxis, k.twistAxis);
 	fs -= r.shearStiffness(s) * k.shearIncrement;
 	Vector3r bending = Vector3r::Zero();
@@ -209,7 +225,7 @@ void ParallelBondEngine::breakBond(size_t b, const Kinematics& k, const Parallel
 }
 
 // What is left of a broken bond: repulsion while the particles overlap, Coulomb friction, no tension.
-void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, Accumulator& acc)
+YADE_BOND_INLINE void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, Accumulator& acc)
 {
 	if (k.penetration <= 0) {
 		bonded[b]     = -1;
@@ -224,6 +240,15 @@ void ParallelBondEngine::crackFace(size_t b, const Kinematics& k, Energies& e, A
 	e.friction += slip;
 	if (scene->trackEnergy) e.contactElastic += ParallelBondPhys::contactEnergy(kn, ks, fn, fs);
 	applyForce(b, k, -fn * k.normal - fs, acc);
+}
+
+// The constants of every bond type from its role as it is now (a user may change a role between steps): a few types per lattice.
+void ParallelBondEngine::refreshTypes()
+{
+	for (size_t t = 0; t < types.size(); t++) {
+		const ParallelBondRole& r = *roleTable[std::get<0>(typeKeys[t])];
+		types[t]                  = BondType { &r, r.section(std::get<1>(typeKeys[t]), std::get<2>(typeKeys[t])) };
+	}
 }
 
 // Whether a role's stiffness changed since the last step (the stable step changes with it); notes which roles need orientations.
@@ -257,27 +282,16 @@ void ParallelBondEngine::action()
 	limitTimeStep();
 	checkedDt    = scene->dt;
 	stateChanged = false;
+	refreshTypes();
 	gather(nBodies);
 	const Real            dt = scene->dt;
 	std::vector<Energies> energies(chunks.size());
 	std::vector<long>     dropped(chunks.size(), 0);
 #pragma omp parallel for schedule(dynamic, 1)
 	for (long c = 0; c < long(chunks.size()); c++) {
-		const Chunk& ch = chunks[c];
-		Accumulator  acc { &chunkForce[ch.offset], &chunkTorque[ch.offset] };
-		Energies     e; // local: the chunks' entries share cache lines
-		long         gone = 0;
-		for (size_t b = ch.begin; b < ch.end; b++) {
-			if (bonded[b] < 0) continue;
-			const Kinematics k = kinematics(b, dt);
-			if (bonded[b]) bond(b, k, e, acc);
-			else
-				crackFace(b, k, e, acc);
-			normal[b] = k.normal;
-			gone += (bonded[b] < 0);
-		}
+		Energies e; // local: the chunks' entries share cache lines
+		dropped[c]  = chunk(c, dt, e);
 		energies[c] = e;
-		dropped[c]  = gone;
 	}
 	scatter(nBodies);
 	Energies sum;
@@ -301,6 +315,25 @@ void ParallelBondEngine::action()
 	if (removed > long(id1.size()) / 16) compact();
 }
 
+// The bonds of one chunk; returns how many were dropped. Compiled twice, for baseline x86-64 and for x86-64-v3 (AVX2, FMA),
+// the one for the machine chosen at load time: YADE's own build is baseline.
+[[gnu::target_clones("arch=x86-64-v3", "default")]] long ParallelBondEngine::chunk(size_t c, Real dt, Energies& e)
+{
+	const Chunk& ch = chunks[c];
+	Accumulator  acc { &chunkForce[ch.offset], &chunkTorque[ch.offset] };
+	long         gone = 0;
+	for (size_t b = ch.begin; b < ch.end; b++) {
+		if (bonded[b] < 0) continue;
+		const Kinematics k = kinematics(b, dt);
+		if (bonded[b]) bond(b, k, e, acc);
+		else
+			crackFace(b, k, e, acc);
+		normal[b] = k.normal;
+		gone += (bonded[b] < 0);
+	}
+	return gone;
+}
+
 // Gershgorin's bound: the highest frequency of the bonded lattice is at most sqrt(2 k / m) per particle, k the sum of its
 // bond stiffnesses (translation) or k_s A arm^2 + k_n I (rotation), so a step up to sqrt(2 m / k) is stable.
 Real ParallelBondEngine::criticalTimeStep() const
@@ -313,9 +346,9 @@ Real ParallelBondEngine::criticalTimeStep() const
 		if (bonded[b]) {
 			const ParallelBondRole& r = *roleTable[role[b]];
 			const auto              s = r.section(radius1[b], radius2[b]);
-			kn                        = r.kn * s.area;
-			ks                        = r.ks * s.area;
-			if (r.moments) bendingStiffness = math::max(r.kn * s.inertia, r.ks * s.polar);
+			kn                        = s.knA;
+			ks                        = s.ksA;
+			if (r.moments) bendingStiffness = math::max(s.knI, s.ksJ);
 		} else {
 			kn = contact[b][0];
 			ks = contact[b][1];

@@ -5,6 +5,7 @@
 #include "ParallelBondRole.hpp"
 #include <core/GlobalEngine.hpp>
 #include <algorithm>
+#include <tuple>
 
 namespace yade {
 
@@ -37,19 +38,28 @@ class ParallelBondEngine : public GlobalEngine {
 	struct Accumulator {
 		Vector3r *force, *torque;
 	};
-	static constexpr size_t    nChunks = 32; // fixed, so that results do not depend on the number of threads
-	std::vector<Particle>      particles;
-	std::vector<RoleStiffness> seenRoles;
-	std::vector<Chunk>         chunks;
-	std::vector<Vector3r>      chunkForce, chunkTorque;
-	std::vector<int>           local1, local2;             // per bond: its particles' indices in its chunk's buffer
-	std::vector<size_t>        scatterStart, scatterIndex; // per particle: its buffer entries, in chunk order
-	size_t                     layoutBodies = 0, layoutBonds = 0;
-	Real                       checkedDt        = -1; // O.dt of the last step, to notice a user's change
-	bool                       needOrientations = false;
-	bool                       stateChanged     = false; // a bond broke or a contact ended in the last step
-	long                       removed          = 0;
+	// Parameters once per bond type (role and radii): the role and the section with its constants.
+	struct BondType {
+		const ParallelBondRole*   role;
+		ParallelBondRole::Section section;
+	};
+	static constexpr size_t                  nChunks = 32; // fixed, so that results do not depend on the number of threads
+	std::vector<Particle>                    particles;
+	std::vector<RoleStiffness>               seenRoles;
+	std::vector<Chunk>                       chunks;
+	std::vector<Vector3r>                    chunkForce, chunkTorque;
+	std::vector<int>                         local1, local2;             // per bond: its particles' indices in its chunk's buffer
+	std::vector<size_t>                      scatterStart, scatterIndex; // per particle: its buffer entries, in chunk order
+	std::vector<int>                         bondType;                   // per bond: its index in types
+	std::vector<BondType>                    types;
+	std::vector<std::tuple<int, Real, Real>> typeKeys; // per type: role index, radius1, radius2
+	size_t                                   layoutBodies = 0, layoutBonds = 0;
+	Real                                     checkedDt        = -1; // O.dt of the last step, to notice a user's change
+	bool                                     needOrientations = false;
+	bool                                     stateChanged     = false; // a bond broke or a contact ended in the last step
+	long                                     removed          = 0;
 
+	long       chunk(size_t c, Real dt, Energies& e);
 	void       gather(size_t nBodies);
 	void       scatter(size_t nBodies);
 	void       layout(size_t nBodies);
@@ -62,6 +72,7 @@ class ParallelBondEngine : public GlobalEngine {
 	void       breakBond(size_t b, const Kinematics& k, const ParallelBondRole::Release& g, Real energy);
 	void       applyForce(size_t b, const Kinematics& k, const Vector3r& force1, Accumulator& acc) const;
 	bool       rolesChanged();
+	void       refreshTypes();
 	void       compact();
 
 public:

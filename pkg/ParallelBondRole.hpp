@@ -21,23 +21,30 @@ class ParallelBondRole : public Serializable {
 	Real      deriveEnergy(const char* energyName, Real& energy, const char* strengthName, Real& strength, Real k, Real oldEnergy, Real oldStrength) const;
 
 public:
-	// Cross-section of a bond between spheres of radii r1, r2: radius, area, second moment I and polar moment J = 2I.
+	// Cross-section of a bond between spheres of radii r1, r2: radius, area, second moment I and polar moment J = 2I, with the
+	// constants of this role's equations for it (parameters once per bond type: a lattice has a few types, and the bond loop
+	// reads them instead of recomputing a section and three divisions per bond).
 	struct Section {
 		Real radius, area, inertia, polar;
+		Real knA, ksA, knI, ksJ; // stiffnesses: k_n A, k_s A [N/m], k_n I, k_s J [N·m/rad]
+		Real invArea;            // 1/A [1/m²]
+		Real bendFactor;         // beta R_b / I [1/m³]: the bending moment's share of sigma (Eq. 8)
+		Real twistFactor;        // beta R_b / J [1/m³]: the twisting moment's share of tau (Eq. 9)
 	};
 	Section section(Real r1, Real r2) const
 	{
 		const Real r = radiusMultiplier * math::min(r1, r2);
 		const Real a = Mathr::PI * r * r;
-		return Section { r, a, 0.25 * a * r * r, 0.5 * a * r * r };
+		const Real i = 0.25 * a * r * r, j = 0.5 * a * r * r;
+		return Section { r, a, i, j, kn * a, ks * a, kn * i, ks * j, 1 / a, momentFactor * r / i, momentFactor * r / j };
 	}
 	// Normal force of an opening u_n since bonding [N], tension positive: F_n = k_n A u_n (Eq. 4).
-	Real normalForce(Real opening, const Section& s) const { return kn * s.area * opening; }
+	Real normalForce(Real opening, const Section& s) const { return s.knA * opening; }
 	// Shear stiffness of the bond, k_s A [N/m]: the shear force grows by -k_s A times the shear increment (Eq. 5).
-	Real shearStiffness(const Section& s) const { return ks * s.area; }
+	Real shearStiffness(const Section& s) const { return s.ksA; }
 	// Bending moment k_n I theta_b [N·m] of a relative bending rotation theta_b, twisting moment k_s J theta_t n (Eqs. 6-7).
-	Vector3r bendingMoment(const Vector3r& bending, const Section& s) const { return (kn * s.inertia) * bending; }
-	Vector3r twistingMoment(Real twist, const Vector3r& normal, const Section& s) const { return (ks * s.polar * twist) * normal; }
+	Vector3r bendingMoment(const Vector3r& bending, const Section& s) const { return s.knI * bending; }
+	Vector3r twistingMoment(Real twist, const Vector3r& normal, const Section& s) const { return (s.ksJ * twist) * normal; }
 	// Tractions of a bond (Eqs. 8-9): sigma = F_n/A + beta |M_b| R_b/I [Pa] (tension positive) and the square of
 	// tau = |F_s|/A + beta |M_t| R_b/J [Pa²]. fn: normal force, tension positive [N]; fs2: squared shear force [N²]; mb, mt:
 	// magnitudes of the bending and twisting moments [N·m]. The square root of fs2 is taken only where moments add to tau.
@@ -46,10 +53,9 @@ public:
 	};
 	Tractions tractions(Real fn, Real fs2, Real mb, Real mt, const Section& s) const
 	{
-		const Real invArea = 1 / s.area;
-		if (not moments) return Tractions { fn * invArea, fs2 * invArea * invArea };
-		const Real tau = math::sqrt(fs2) * invArea + momentFactor * mt * s.radius / s.polar;
-		return Tractions { fn * invArea + momentFactor * mb * s.radius / s.inertia, tau * tau };
+		if (not moments) return Tractions { fn * s.invArea, fs2 * s.invArea * s.invArea };
+		const Real tau = math::sqrt(fs2) * s.invArea + mt * s.twistFactor;
+		return Tractions { fn * s.invArea + mb * s.bendFactor, tau * tau };
 	}
 	// Energy release rates [J/m²] of a bond's tractions, G_I = <sigma>^2/(2 k_n) and G_II = tau^2/(2 k_s) (Eqs. 4-9).
 	struct Release {
@@ -88,11 +94,11 @@ public:
 	// Elastic energy held by a bond [J], from the squared force and moment magnitudes.
 	Real storedEnergy(Real fn2, Real fs2, Real mb2, Real mt2, const Section& s) const
 	{
-		Real energy = 0.5 * fn2 / (kn * s.area);
-		if (ks > 0) energy += 0.5 * fs2 / (ks * s.area);
+		Real energy = 0.5 * fn2 / s.knA;
+		if (ks > 0) energy += 0.5 * fs2 / s.ksA;
 		if (moments) {
-			energy += 0.5 * mb2 / (kn * s.inertia);
-			if (ks > 0) energy += 0.5 * mt2 / (ks * s.polar);
+			energy += 0.5 * mb2 / s.knI;
+			if (ks > 0) energy += 0.5 * mt2 / s.ksJ;
 		}
 		return energy;
 	}
@@ -107,7 +113,7 @@ public:
 	        const std::vector<Real>& r1,
 	        const std::vector<Real>& r2) const;
 	boost::python::list pyFailureIndex(const std::vector<Real>& GI, const std::vector<Real>& GII) const;
-	void postLoad(ParallelBondRole&);
+	void                postLoad(ParallelBondRole&);
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ParallelBondRole,Serializable,
