@@ -8,7 +8,9 @@ namespace yade {
 
 class ParallelBondPhys : public FrictPhys {
 public:
-	virtual ~ParallelBondPhys() = default;
+	// A role made in Python is held here through boost.python's deleter, which needs the GIL; the InteractionLoop may
+	// destroy the last bond of a role in one of its OpenMP threads, without it (ParallelBondPhys.cpp).
+	virtual ~ParallelBondPhys();
 	// Carry a shear force along with the contact frame's rotation since the last step: by the rotation of the normal
 	// (orthonormalAxis = n_old x n) and the mean twist about it (twistAxis). The same arithmetic as ScGeom::rotate, which the law
 	// functor calls (ScGeom's axes are private); the engine, which has no ScGeom, calls this (tests/test_engine.py: equal).

@@ -17,14 +17,14 @@ SMALL = dict(length=0.06, a0=0.02, model="one-bond", layers=2, model_width=2 * 0
 
 def _run(p, cls, prefix, steps=None, resume=False):
     """Build the test, optionally resume it, run it (*steps* steps, or to its target); returns
-    (test, recorder, checkpoint)."""
+    (test, recorder, checkpoint); the checkpoint's ``check`` is the run's QuasiStaticCheck."""
     t = cls(p)
     rec = runner.Recorder(t, interval=p.interval, quiet=True)
-    ckpt = runner.Checkpoint(t, rec, prefix, every=0)
+    ckpt = runner.Checkpoint(t, rec, prefix, every=0, check=runner.QuasiStaticCheck(t, rec))
     if resume:
         ckpt.load()
     if steps is None:
-        runner.run()
+        runner.run(rec)
     else:
         O.run(steps, True)
     return t, rec, ckpt
@@ -44,16 +44,18 @@ def test_resumed_run_gives_the_uninterrupted_curve_and_breaks(case, tmp_path):
                        model_width=2 * 0.78e-3, tip_correction=False, target=0.3e-3, interval=100)
         cls = mmb.MMB
     prefix = str(tmp_path / "run")
-    t, rec, _ = _run(p, cls, prefix)
-    whole, whole_breaks, steps = rec.table, breaks.break_record(t.lam.law), O.iter
+    t, rec, ck = _run(p, cls, prefix)
+    whole, whole_breaks, steps, checks = rec.table, breaks.break_record(t.lam.law), O.iter, ck.check.rows
+    assert case == "MMB" or len(checks) >= 2  # past the peak, and later
     assert case == "MMB" or len(whole_breaks["iter"]) > 5
     half = (steps // 2) // p.interval * p.interval
     _, _, ckpt = _run(p, cls, prefix, steps=half)
     ckpt.save()
     assert O.iter == half
-    t2, rec2, _ = _run(p, cls, prefix, resume=True)
+    t2, rec2, ck2 = _run(p, cls, prefix, resume=True)
     assert O.iter == steps
     assert np.array_equal(rec2.table, whole, equal_nan=True)  # the energy columns are nan (not tracked)
+    assert ck2.check.rows == checks
     resumed = breaks.break_record(t2.lam.law)
     for key in ("iter", "ids", "GI", "GII", "energy"):
         assert np.array_equal(resumed[key], whole_breaks[key]), key

@@ -4,6 +4,8 @@ These check the lattice itself, without inertia: calibration, strength (Eq. 9), 
 and the tip-energy correction together: an error in the interface energies moves the
 initiation loads by about half of it (P ~ G^1/2) and the DCB's propagation branch by three
 quarters (P ~ G^3/4)."""
+import math
+
 import numpy as np
 import pytest
 
@@ -55,3 +57,32 @@ def test_displacement_control_path():
                      [1.5, 8, 0, 1, 0, 0]])
     d, p = quasistatic.displacement_control(rows)
     assert d.tolist() == [1.0, 1.2, 1.5] and p.tolist() == [10, 11, 8]
+
+
+@pytest.mark.slow
+def test_the_runs_distance_from_quasi_static_vanishes_as_its_rate_falls(tmp_path):
+    """runner.QuasiStaticCheck: the load against the quasi-static load of the run's own crack state
+    (linear statics with its broken bonds). Opened slowly (0.1 m/s, damped) a small DCB stays
+    within 3% of it past the peak and 1% RMS after; ten times faster it carries more than 10% over
+    it past the peak (inertia), and only that run's summary warns."""
+    from delam import report, runner
+    d = 1.08e-3 / 2
+    out = {}
+    for rate in (0.1, 1.0):
+        p = dcb.params("paper", layers=2, model_width=2 * d, length=0.03, a0=0.01, rate=rate, damping=0.2,
+                       target=1.5e-3, interval=100)
+        _, _, s = runner.run_test(p, dcb.DCB, prefix=str(tmp_path / f"r{rate}"), quiet=True, checkpoint=0)
+        rows = np.loadtxt(tmp_path / f"r{rate}-quasistatic.csv", delimiter=",", skiprows=1, ndmin=2)
+        assert len(rows) == s["quasi_static_checks"] >= 4
+        assert rows[0, 0] == pytest.approx(s["peak_displacement"], rel=0.1)  # just past the peak
+        out[rate] = s
+    slow, fast = out[0.1], out[1.0]
+    assert abs(slow["quasi_static_peak"]) < 0.03 and slow["quasi_static_rms"] < 0.01
+    assert fast["quasi_static_peak"] > 0.1
+    assert "WARNING" in report.summary_line(fast) and "WARNING" not in report.summary_line(slow)
+
+
+@pytest.mark.parametrize("value", [0.0, -0.01, 1.0, math.nan])
+def test_a_tolerance_that_cannot_work_is_refused(value):
+    with pytest.raises(ValueError, match="tolerance"):
+        dcb.DCB(dcb.params("fast", tolerance=value))

@@ -133,6 +133,15 @@ def test_one_and_two_threads_give_the_same_run(tmp_path):
         assert np.array_equal(out[1][key], out[2][key]), key
 
 
+def test_roles_made_in_python_survive_bonds_destroyed_by_parallel_threads():
+    """A role made in Python and held by bonds is freed through Python (boost.python's deleter);
+    the InteractionLoop destroys bonds in its OpenMP threads, which must not do that without the
+    GIL: on 2 threads the sequence of tests/roles_run.py runs to its end."""
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "roles_run.py")
+    run = subprocess.run(["yade", "-j", "2", "-n", "-x", script], capture_output=True, text=True)
+    assert run.returncode == 0 and "ROLES-RUN-OK" in run.stdout, run.stdout[-2000:] + run.stderr[-2000:]
+
+
 @pytest.mark.slow
 def test_density_scaling_keeps_the_quasi_static_initiation():
     """Masses x4 (time step x2, half the steps) at the same opening rate: both runs break their

@@ -56,6 +56,8 @@ class DCBParams:
     tip_correction: bool = False   # scale the interface energies by the lattice's tip energy share
     vtk: str = ""                  # VTK file prefix ("" = no VTK output)
     vtk_interval: int = 20000
+    tolerance: float = 0.05        # the summary warns when the run's load strays further than this from
+                                   # the quasi-static load of its own crack state (runner.QuasiStaticCheck) [-]
 
 
 #: DOFs held by the DEM at an arm's loaded end (YADE's blockedDOFs letters), the standard's hinge:
@@ -79,7 +81,7 @@ PRESETS = {
     "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, rate=0.5, damping=0.2,
                  dt_safety=0.9, tip_correction=True),
 }
-PRESETS["accurate"] = dict(PRESETS["fast"], rate=0.3)
+PRESETS["accurate"] = dict(PRESETS["fast"], rate=0.3, tolerance=0.02)
 
 
 def params(preset="paper", **overrides):
@@ -92,8 +94,10 @@ def params(preset="paper", **overrides):
 def check_params(p):
     """Raise ValueError naming the first DCBParams field (or subclass field) that cannot work."""
     from delam.calibration import check_positive
-    for name in ("rate", "target", "dt_safety", "width", "thickness", "density_scaling"):
+    for name in ("rate", "target", "dt_safety", "width", "thickness", "density_scaling", "tolerance"):
         check_positive(name, getattr(p, name))
+    if not p.tolerance < 1:
+        raise ValueError(f"tolerance is a fraction of the load, below 1; got {p.tolerance!r}")
     if p.model_width is not None:
         check_positive("model_width", p.model_width)
         if p.model_width > p.width:

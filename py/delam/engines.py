@@ -3,9 +3,7 @@
 A scene of parallel bonds runs, in this order: ``ForceResetter``, the ``ParallelBondEngine``
 (when the bonds are held by it), a collider (when crack faces can meet), the
 ``InteractionLoop`` with the bond law, the scene's controllers (PyRunners that set a load line's
-velocities from the forces), ``SphereNewtonIntegrator`` (NewtonIntegrator's leap-frog in one flat
-loop over the spheres; any scene it cannot move that way goes to NewtonIntegrator's own loop) and
-the scene's other ``PyRunner``s.
+velocities from the forces), ``NewtonIntegrator`` and the scene's other ``PyRunner``s.
 ``install`` builds that list from what the scene needs and checks it (``check_engines``) before
 it is set; nothing else in the package edits ``O.engines`` (``fast_bonds`` is for scenes whose
 engine list a user wrote by hand).
@@ -18,8 +16,8 @@ scene's methods are called without putting objects into ``builtins``.
 from yade import O
 from yade.wrapper import (ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom6D,
                           InteractionLoop, Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
-                          Law2_ScGeom_ParallelBondPhys_Brittle, ParallelBondEngine,
-                          PyRunner, SphereNewtonIntegrator)
+                          Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator, ParallelBondEngine,
+                          PyRunner)
 
 #: Callables of the PyRunners made by ``runner``, by label.
 _CALLBACKS = {}
@@ -88,7 +86,7 @@ def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), role
         bond_engine.breaks, bond_engine.recordBreaks = law.breaks, law.recordBreaks
     engines = ([ForceResetter()] + ([bond_engine] if bond_engine is not None else []) +
                ([collider] if collider is not None else []) +
-               [loop] + list(controllers) + [SphereNewtonIntegrator(damping=damping, label="newton")] + list(runners))
+               [loop] + list(controllers) + [NewtonIntegrator(damping=damping, label="newton")] + list(runners))
     check_engines(engines, roles)
     O.engines = engines
     if bond_engine is not None:

@@ -126,3 +126,24 @@ def displacement_control(rows):
     between two of them the load falls at once (the breaks in between are unstable)."""
     new = np.r_[True, rows[1:, 0] > np.maximum.accumulate(rows[:, 0])[:-1]]
     return rows[new, 0], rows[new, 1]
+
+
+def distance(test, load):
+    """How far a DEM run of *test* is from quasi-static at its current state: its *load* [N]
+    against the quasi-static load of its own crack state, from linear statics of the lattice with
+    the bonds broken so far (the current positions give the bonds' directions).
+
+    At the current load-point displacement d the statics give the load P_s and the largest
+    failure index F of the intact interface bonds (Eq. 10, growing with d^2). While F <= 1 the
+    quasi-static load of this crack state is P_s; once F > 1 the statics would have broken the
+    next bond already, at P_s / sqrt(F), the most a quasi-static run carries with this crack.
+    Returns a dict: ``displacement`` [mm], ``load``, ``static`` (P_s), ``quasi_static`` [N],
+    ``failure_index`` (F) [-] and ``distance`` = load / quasi_static - 1 [-]."""
+    d = test.displacement() * 1e3
+    bonds, arr = statics.interface_bonds()
+    u, per_mm, _ = opening(test)
+    index = float(statics.interface_response(arr, u)["failureIndex"].max()) * d * d if bonds else 0.0
+    static = per_mm * d
+    quasi = static / math.sqrt(index) if index > 1 else static
+    return dict(displacement=d, load=load, static=static, quasi_static=quasi, failure_index=index,
+                distance=load / quasi - 1 if quasi else math.nan)

@@ -68,7 +68,8 @@ def summary(test, table, wall, steps):
     stiff = np.polyfit(disp[early], load[early], 1)[0] if np.count_nonzero(early) > 2 else math.nan
     return dict(s, stiffness=stiff, stiffness_error=stiff / (test.theory["CBT"].initial_stiffness / 1e3) - 1,
                 kinetic_ratio=kinetic_ratio(test, table), wall=wall, steps=steps,
-                particles=test.lam.n_particles, bonds=test.lam.n_bonds, name=test.name)
+                particles=test.lam.n_particles, bonds=test.lam.n_bonds, name=test.name,
+                tolerance=getattr(test.p, "tolerance", None))
 
 
 def _rms_text(rms):
@@ -84,7 +85,22 @@ def summary_line(s):
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
             f"propagation RMS {rms}, wall {s['wall']:.0f} s, {s['steps']} steps, "
-            f"{s['particles']} particles, {s['bonds']} bonds")
+            f"{s['particles']} particles, {s['bonds']} bonds" + quasi_static_text(s))
+
+
+def quasi_static_text(s):
+    """The run's distance from quasi-static (``runner.QuasiStaticCheck``) for the summary line, and
+    a warning when it exceeds the test's tolerance (``s['tolerance']``); empty without checks."""
+    if not s.get("quasi_static_checks"):
+        return ""
+    text = (f"; against the quasi-static load of its own crack state (linear statics, "
+            f"{s['quasi_static_checks']} checks): {100 * s['quasi_static_peak']:+.1f}% past the peak, "
+            f"after it RMS " + (f"{100 * s['quasi_static_rms']:.1f}%" if math.isfinite(s["quasi_static_rms"]) else "n/a"))
+    worst, tol = s["quasi_static_max"], s.get("tolerance")
+    if tol is not None and abs(worst) > tol:
+        text += (f"\nWARNING: the run strays {100 * worst:+.1f}% from quasi-static, beyond its tolerance "
+                 f"{100 * tol:.0f}%: open it more slowly (rate) for a quasi-static result")
+    return text
 
 
 def _pyplot():

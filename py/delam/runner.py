@@ -28,6 +28,10 @@ class Recorder:
     def __init__(self, test, interval=500, report=20.0, quiet=False):
         self.test, self.interval, self.report, self.quiet = test, interval, report, quiet
         self.rows = []
+        self.hooks = []  # called after each row, before the pause at the target (QuasiStaticCheck)
+        self.paused_in = None  # the step in which it paused the run
+        global _latest
+        _latest = self
         self.t0, self.frac0 = time.time(), 0.0  # when and at which fraction of the target this run started
         self.last_report = self.t0
         test.add_runner(self.sample, interval, "delamRecorder")
@@ -49,7 +53,10 @@ class Recorder:
             print(f"  {100 * frac:5.1f}%  displacement {t.displacement() * 1e3:6.2f} mm  load {t.load():7.2f} N  "
                   f"crack {a1 * 1e3:6.1f} mm  ETA {eta:5.0f} s", flush=True)
             self.last_report = now
+        for hook in self.hooks:
+            hook()
         if t.displacement() >= t.target:
+            self.paused_in = O.iter
             O.pause()
 
     @property
@@ -64,6 +71,72 @@ class Recorder:
         return path
 
 
+class QuasiStaticCheck:
+    """The run's own estimate of its distance from quasi-static (``quasistatic.distance``: its
+    load against the quasi-static load of its own crack state, from linear statics of the lattice
+    with the bonds broken so far), made a few times: once just past the peak (the first sample,
+    once a primary bond has broken, whose load, the median of the last 9 samples, is *drop* below
+    its running maximum: softening bonds break before the peak and make smaller dips) and at
+    *after* evenly spaced displacements from there to the target. Each check costs one static
+    solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
+
+    COLUMNS = ("displacement", "load", "static", "quasi_static", "failure_index", "distance")
+
+    def __init__(self, test, recorder, drop=0.02, after=4):
+        self.test, self.recorder, self.drop, self.after = test, recorder, drop, after
+        self.rows, self.highest, self.next = [], 0.0, None  # next: displacement of the next check [mm]
+        # on the recorder's samples, before its pause at the target: a PyRunner after it could run
+        # after the run has returned (the pause ends the step while the caller goes on)
+        recorder.hooks.append(self.sample)
+
+    def sample(self):
+        rows = self.recorder.rows
+        if len(rows) < 9:
+            return
+        load = float(np.median([r[1] for r in rows[-9:]]))
+        d = self.test.displacement() * 1e3
+        self.highest = max(self.highest, load)
+        if self.next is None and load < (1 - self.drop) * self.highest and self.test.broken_counts()[0] > 0:
+            self.check(load)
+            self.step = (self.test.target * 1e3 - d) / self.after
+            self.next = d + self.step
+        elif self.next is not None and d >= self.next - 1e-9 and len(self.rows) <= self.after:
+            self.check(load)
+            self.next += self.step
+
+    def check(self, load):
+        from delam import quasistatic
+        out = quasistatic.distance(self.test, load)
+        self.rows.append(tuple(float(out[c]) for c in self.COLUMNS))
+
+    def state(self):
+        """What a checkpoint keeps."""
+        return dict(rows=self.rows, highest=self.highest, next=self.next, step=getattr(self, "step", None))
+
+    def restore(self, state):
+        self.rows = [tuple(r) for r in state["rows"]]
+        self.highest, self.next, self.step = state["highest"], state["next"], state["step"]
+
+    def summary(self):
+        """dict: ``quasi_static_peak`` (the distance just past the peak, nan if the load never fell),
+        ``quasi_static_rms`` (RMS of the later checks' distances) and ``quasi_static_max`` (the
+        largest distance in magnitude) [-], ``quasi_static_checks`` (how many)."""
+        dist = np.array([r[-1] for r in self.rows])
+        return dict(quasi_static_peak=dist[0] if len(dist) else math.nan,
+                    quasi_static_rms=math.sqrt(np.mean(dist[1:] ** 2)) if len(dist) > 1 else math.nan,
+                    quasi_static_max=dist[np.argmax(np.abs(dist))] if len(dist) else math.nan,
+                    quasi_static_checks=len(dist))
+
+    def write_csv(self, path):
+        header = ",".join(f"{c}[{u}]" for c, u in zip(self.COLUMNS, ("mm", "N", "N", "N", "-", "-")))
+        np.savetxt(path, np.array(self.rows, float).reshape(-1, len(self.COLUMNS)), delimiter=",",
+                   header=header, comments="", fmt="%.9g")
+        return path
+
+
+_latest = None  # the latest Recorder made (run's default)
+
+
 class Interrupted(Exception):
     """A run stopped by a signal (``signum``: SIGINT or SIGTERM), paused at the end of a step."""
 
@@ -72,16 +145,25 @@ class Interrupted(Exception):
         self.signum = signum
 
 
-def run():
+def run(recorder=None):
     """Check the engines (``delam.engines.check_engines``), then run until a Recorder pauses at the
     test's target displacement; returns the wall time [s]. A SIGINT or SIGTERM meanwhile pauses
-    the run and raises ``Interrupted`` (the previous handlers are back afterwards)."""
+    the run and raises ``Interrupted`` (the previous handlers are back afterwards).
+
+    YADE's pause ends the loop after the current step, but ``O.wait`` returns as soon as the pause
+    is asked for: the rest of that step (engines after the caller) may still be running. So this
+    returns only once the step of the pause has ended: that of *recorder*'s pause
+    (``Recorder.paused_in``; the latest Recorder made if None), or for a signal the step that was
+    running (up to 10 s)."""
     engines.check_engines()
+    recorder = recorder or _latest
+    if recorder is not None:
+        recorder.paused_in = None
     t0 = time.time()
     caught = []
 
     def stop(signum, frame):
-        caught.append(signum)
+        caught.append((signum, O.iter))
         O.pause()
 
     main = threading.current_thread() is threading.main_thread()
@@ -95,8 +177,19 @@ def run():
         for s, handler in previous.items():
             signal.signal(s, handler)
     if caught:
-        raise Interrupted(caught[0])
+        _step_ended(caught[0][1], timeout=10.0)
+        raise Interrupted(caught[0][0])
+    if recorder is not None and recorder.paused_in is not None:
+        _step_ended(recorder.paused_in)
     return time.time() - t0
+
+
+def _step_ended(step, timeout=None):
+    """Wait until the scene has moved past *step* (O.iter > step), or *timeout* seconds passed
+    (a pause asked between two steps ends none)."""
+    t0 = time.time()
+    while O.iter <= step and (timeout is None or time.time() - t0 < timeout):
+        time.sleep(0.001)
 
 
 #: Parameters a resumed run may change: how far it goes.
@@ -110,8 +203,8 @@ class Checkpoint:
     PREFIX-checkpoint.json, the Python side (the recorder's rows, the test's own state such as
     the MMB lever's rotation rate). Both are written by one PyRunner call, between two steps."""
 
-    def __init__(self, test, recorder, prefix, every=300.0):
-        self.test, self.recorder, self.prefix = test, recorder, prefix
+    def __init__(self, test, recorder, prefix, every=300.0, check=None):
+        self.test, self.recorder, self.prefix, self.check = test, recorder, prefix, check
         if every:
             test.add_runner(self.save, None, "delamCheckpoint", real_period=every)
 
@@ -127,7 +220,7 @@ class Checkpoint:
         O.save(scene + ".tmp.bin.gz")
         with open(state + ".tmp", "w") as f:
             json.dump(dict(iter=O.iter, rows=self.recorder.rows, test=self.test.checkpoint_state(),
-                           params=asdict(self.test.p)), f)
+                           params=asdict(self.test.p), check=self.check.state() if self.check else None), f)
         os.replace(scene + ".tmp.bin.gz", scene)
         os.replace(state + ".tmp", state)
 
@@ -157,6 +250,8 @@ class Checkpoint:
         self.recorder.rows = [tuple(r) for r in saved["rows"]]
         self.recorder.t0, self.recorder.frac0 = time.time(), self.test.displacement() / self.test.target
         self.test.restore_state(saved["test"])
+        if self.check is not None and saved.get("check"):
+            self.check.restore(saved["check"])
         self.test.rebind()
 
 
@@ -174,8 +269,8 @@ def seconds_per_step(steps, repeats=3, warmup=20):
 
 def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False):
     """Build *test_class* (``delam.dcb.DCB`` or a subclass) with parameters *p*, run it to its
-    target and write PREFIX.csv, PREFIX-breaks.csv and PREFIX.png; returns (test, table,
-    ``delam.report.summary`` dict). *checkpoint*: seconds of wall time between checkpoints
+    target and write PREFIX.csv, PREFIX-breaks.csv, PREFIX-quasistatic.csv and PREFIX.png; returns
+    (test, table, the ``delam.report.summary`` dict with the ``QuasiStaticCheck`` summary). *checkpoint*: seconds of wall time between checkpoints
     (``Checkpoint``; 0: none); *resume*: continue from PREFIX's checkpoint instead of the start.
     On SIGINT or SIGTERM the outputs of what was done and a checkpoint are written, and the
     process exits with status 128 + the signal's number; a run that reaches its target deletes
@@ -183,7 +278,8 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
     t0 = time.time()
     test = test_class(p)
     rec = Recorder(test, interval=p.interval, quiet=quiet)
-    ckpt = Checkpoint(test, rec, prefix, checkpoint)
+    check = QuasiStaticCheck(test, rec)
+    ckpt = Checkpoint(test, rec, prefix, checkpoint, check)
     if resume:
         ckpt.load()
         if not quiet:
@@ -193,24 +289,27 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
         print(f"{test.name}: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
               f"{test.steps:.3g} steps to {p.target * 1e3:g} mm", flush=True)
     try:
-        run()
+        run(rec)
     except Interrupted as stop:
         ckpt.save()
-        write_outputs(test, rec, prefix)
+        write_outputs(test, rec, prefix, check)
         print(f"{test.name}: {stop} at step {O.iter}, {test.displacement() * 1e3:.3f} mm; wrote {prefix}.csv, "
               f"{prefix}-breaks.csv, {prefix}.png and the checkpoint {ckpt.paths[0]} (run again with --resume to continue)",
               flush=True)
         raise SystemExit(128 + stop.signum)
     wall = time.time() - t0
-    table = write_outputs(test, rec, prefix)
+    table = write_outputs(test, rec, prefix, check)
     ckpt.remove()  # finished: nothing to resume
-    return test, table, report.summary(test, table, wall, O.iter)
+    return test, table, dict(report.summary(test, table, wall, O.iter), **check.summary())
 
 
-def write_outputs(test, rec, prefix):
-    """PREFIX.csv (the recorder's rows), PREFIX-breaks.csv and PREFIX.png of what was run; returns the table."""
+def write_outputs(test, rec, prefix, check=None):
+    """PREFIX.csv (the recorder's rows), PREFIX-breaks.csv, PREFIX-quasistatic.csv (the
+    ``QuasiStaticCheck`` rows, if given) and PREFIX.png of what was run; returns the table."""
     table = rec.table
     rec.write_csv(prefix + ".csv")
+    if check is not None:
+        check.write_csv(prefix + "-quasistatic.csv")
     write_breaks(test.lam.law, prefix + "-breaks.csv")
     report.plot(test, table, prefix + ".png")
     return table
