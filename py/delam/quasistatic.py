@@ -130,20 +130,20 @@ def displacement_control(rows):
 
 def distance(test, load):
     """How far a DEM run of *test* is from quasi-static at its current state: its *load* [N]
-    against the quasi-static load of its own crack state, from linear statics of the lattice with
-    the bonds broken so far (the current positions give the bonds' directions).
+    against the load that linear statics of the lattice with the bonds broken so far carry at the
+    same load-point displacement (the current positions give the bonds' directions): the inertia
+    the run carries at its own crack state.
 
-    At the current load-point displacement d the statics give the load P_s and the largest
-    failure index F of the intact interface bonds (Eq. 10, growing with d^2). While F <= 1 the
-    quasi-static load of this crack state is P_s; once F > 1 the statics would have broken the
-    next bond already, at P_s / sqrt(F), the most a quasi-static run carries with this crack.
-    Returns a dict: ``displacement`` [mm], ``load``, ``static`` (P_s), ``quasi_static`` [N],
-    ``failure_index`` (F) [-] and ``distance`` = load / quasi_static - 1 [-]."""
+    The statics also give the largest failure index F of the intact interface bonds (Eq. 10, at
+    this displacement). F > 1 says the run's crack lags: quasi-statically the next bonds would
+    have broken already, and the quasi-static load would be lower than the static load of this
+    crack state, so the distance is then a lower bound. Returns a dict: ``displacement`` [mm],
+    ``load``, ``static`` (the static load) [N], ``failure_index`` (F) [-] and ``distance`` =
+    load / static - 1 [-]."""
     d = test.displacement() * 1e3
     bonds, arr = statics.interface_bonds()
     u, per_mm, _ = opening(test)
     index = float(statics.interface_response(arr, u)["failureIndex"].max()) * d * d if bonds else 0.0
     static = per_mm * d
-    quasi = static / math.sqrt(index) if index > 1 else static
-    return dict(displacement=d, load=load, static=static, quasi_static=quasi, failure_index=index,
-                distance=load / quasi - 1 if quasi else math.nan)
+    return dict(displacement=d, load=load, static=static, failure_index=index,
+                distance=load / static - 1 if static else math.nan)

@@ -73,14 +73,14 @@ class Recorder:
 
 class QuasiStaticCheck:
     """The run's own estimate of its distance from quasi-static (``quasistatic.distance``: its
-    load against the quasi-static load of its own crack state, from linear statics of the lattice
-    with the bonds broken so far), made a few times: once just past the peak (the first sample,
+    load against the load of linear statics of the lattice with the bonds broken so far, at the
+    same displacement), made a few times: once just past the peak (the first sample,
     once a primary bond has broken, whose load, the median of the last 9 samples, is *drop* below
     its running maximum: softening bonds break before the peak and make smaller dips) and at
     *after* evenly spaced displacements from there to the target. Each check costs one static
     solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
 
-    COLUMNS = ("displacement", "load", "static", "quasi_static", "failure_index", "distance")
+    COLUMNS = ("displacement", "load", "static", "failure_index", "distance")
 
     def __init__(self, test, recorder, drop=0.02, after=4):
         self.test, self.recorder, self.drop, self.after = test, recorder, drop, after
@@ -128,7 +128,7 @@ class QuasiStaticCheck:
                     quasi_static_checks=len(dist))
 
     def write_csv(self, path):
-        header = ",".join(f"{c}[{u}]" for c, u in zip(self.COLUMNS, ("mm", "N", "N", "N", "-", "-")))
+        header = ",".join(f"{c}[{u}]" for c, u in zip(self.COLUMNS, ("mm", "N", "N", "-", "-")))
         np.savetxt(path, np.array(self.rows, float).reshape(-1, len(self.COLUMNS)), delimiter=",",
                    header=header, comments="", fmt="%.9g")
         return path
