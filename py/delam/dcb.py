@@ -57,7 +57,7 @@ class DCBParams:
     vtk: str = ""                  # VTK file prefix ("" = no VTK output)
     vtk_interval: int = 20000
     tolerance: float = 0.05        # the summary warns when the run's load strays further than this from
-                                   # the quasi-static load of its own crack state (runner.QuasiStaticCheck) [-]
+                                   # the statics of its own crack state (runner.QuasiStaticCheck) [-]
 
 
 #: DOFs held by the DEM at an arm's loaded end (YADE's blockedDOFs letters), the standard's hinge:

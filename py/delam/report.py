@@ -17,7 +17,11 @@ from delam import lefm, quasistatic
 QUASI_STATIC_RATIO = 0.02
 
 
-def smoothed(load, window=9):
+#: Samples of the running median that smooths the load (``smoothed``, ``runner.QuasiStaticCheck``).
+SMOOTHING_WINDOW = 9
+
+
+def smoothed(load, window=SMOOTHING_WINDOW):
     """Running median of the load over *window* samples (edges repeated): removes the one-sample
     spikes of the stress waves each brittle break sends to the load points, keeps the curve."""
     return median_filter(np.asarray(load, float), size=window, mode="nearest")

@@ -75,7 +75,8 @@ class QuasiStaticCheck:
     """The run's own estimate of its distance from quasi-static (``quasistatic.distance``: its
     load against the load of linear statics of the lattice with the bonds broken so far, at the
     same displacement), made a few times: once just past the peak (the first sample,
-    once a primary bond has broken, whose load, the median of the last 9 samples, is *drop* below
+    once a primary bond has broken, whose load, the median of the last samples over
+    ``report.SMOOTHING_WINDOW`` (the curve's own smoothing), is *drop* below
     its running maximum: softening bonds break before the peak and make smaller dips) and at
     *after* evenly spaced displacements from there to the target. Each check costs one static
     solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
@@ -84,16 +85,17 @@ class QuasiStaticCheck:
 
     def __init__(self, test, recorder, drop=0.02, after=4):
         self.test, self.recorder, self.drop, self.after = test, recorder, drop, after
-        self.rows, self.highest, self.next = [], 0.0, None  # next: displacement of the next check [mm]
+        self.rows, self.highest = [], 0.0
+        self.next = self.step = None  # displacement of the next check and the spacing of the later ones [mm]
         # on the recorder's samples, before its pause at the target: a PyRunner after it could run
         # after the run has returned (the pause ends the step while the caller goes on)
         recorder.hooks.append(self.sample)
 
     def sample(self):
-        rows = self.recorder.rows
-        if len(rows) < 9:
+        rows, window = self.recorder.rows, report.SMOOTHING_WINDOW
+        if len(rows) < window:
             return
-        load = float(np.median([r[1] for r in rows[-9:]]))
+        load = float(np.median([r[1] for r in rows[-window:]]))
         d = self.test.displacement() * 1e3
         self.highest = max(self.highest, load)
         if self.next is None and load < (1 - self.drop) * self.highest and self.test.broken_counts()[0] > 0:
@@ -111,7 +113,7 @@ class QuasiStaticCheck:
 
     def state(self):
         """What a checkpoint keeps."""
-        return dict(rows=self.rows, highest=self.highest, next=self.next, step=getattr(self, "step", None))
+        return dict(rows=self.rows, highest=self.highest, next=self.next, step=self.step)
 
     def restore(self, state):
         self.rows = [tuple(r) for r in state["rows"]]
