@@ -92,6 +92,8 @@ class QuasiStaticCheck:
         recorder.hooks.append(self.sample)
 
     def sample(self):
+        """Check now if the run is just past its peak or at the next check's displacement
+        (the Recorder calls it after each row)."""
         rows, window = self.recorder.rows, report.SMOOTHING_WINDOW
         if len(rows) < window:
             return
@@ -107,6 +109,7 @@ class QuasiStaticCheck:
             self.next += self.step
 
     def check(self, load):
+        """One check at the current state, the run's *load* [N] against its statics: a row."""
         from delam import quasistatic
         out = quasistatic.distance(self.test, load)
         self.rows.append(tuple(float(out[c]) for c in self.COLUMNS))
@@ -116,6 +119,7 @@ class QuasiStaticCheck:
         return dict(rows=self.rows, highest=self.highest, next=self.next, step=self.step)
 
     def restore(self, state):
+        """Continue from a checkpoint's *state* (``state``)."""
         self.rows = [tuple(r) for r in state["rows"]]
         self.highest, self.next, self.step = state["highest"], state["next"], state["step"]
 
@@ -130,6 +134,7 @@ class QuasiStaticCheck:
                     quasi_static_checks=len(dist))
 
     def write_csv(self, path):
+        """Write the checks' rows to *path* (COLUMNS, with units in the header); returns *path*."""
         header = ",".join(f"{c}[{u}]" for c, u in zip(self.COLUMNS, ("mm", "N", "N", "-", "-")))
         np.savetxt(path, np.array(self.rows, float).reshape(-1, len(self.COLUMNS)), delimiter=",",
                    header=header, comments="", fmt="%.9g")
