@@ -9,6 +9,7 @@
 #include <pkg/dem/ScGeom.hpp>
 #include <algorithm>
 #include <limits>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <tuple>
@@ -187,6 +188,7 @@ YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, En
 		const auto t     = r.tractions(fn, fs.squaredNorm(), r.moments ? mb.norm() : 0, r.moments ? mt.norm() : 0, s);
 		const Real index = r.failureIndex(t);
 		e.maxIndex       = math::max(e.maxIndex, index);
+		if (size_t(role[b]) < e.roleMaxIndex.size()) e.roleMaxIndex[role[b]] = math::max(e.roleMaxIndex[role[b]], index);
 		if (index >= 1) { // Eq. 10 (ParallelBondRole::fails)
 			const Real released = r.storedEnergy(fn * fn, fs.squaredNorm(), mb.squaredNorm(), mt.squaredNorm(), s);
 			e.fracture += released;
@@ -296,8 +298,12 @@ void ParallelBondEngine::action()
 	scatter(nBodies);
 	Energies sum;
 	maxFailureIndex = 0;
+	maxFailureIndexByRole.assign(roleTable.size(), std::numeric_limits<Real>::quiet_NaN());
+	std::fill_n(maxFailureIndexByRole.begin(), std::min(roleTable.size(), sum.roleMaxIndex.size()), Real(0));
 	for (size_t c = 0; c < chunks.size(); c++) {
 		maxFailureIndex = math::max(maxFailureIndex, energies[c].maxIndex);
+		for (size_t r = 0; r < std::min(roleTable.size(), sum.roleMaxIndex.size()); r++)
+			maxFailureIndexByRole[r] = math::max(maxFailureIndexByRole[r], energies[c].roleMaxIndex[r]);
 		sum.elastic += energies[c].elastic;
 		sum.fracture += energies[c].fracture;
 		sum.contactElastic += energies[c].contactElastic;

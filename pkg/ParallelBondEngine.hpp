@@ -5,6 +5,7 @@
 #include "ParallelBondRole.hpp"
 #include <core/GlobalEngine.hpp>
 #include <algorithm>
+#include <array>
 #include <tuple>
 
 namespace yade {
@@ -28,7 +29,8 @@ class ParallelBondEngine : public GlobalEngine {
 	// Energy terms of one step [J].
 	struct Energies {
 		Real elastic = 0, fracture = 0, contactElastic = 0, friction = 0;
-		Real maxIndex = 0; // the largest failure index of the step's breakable bonds (not an energy; summed the same way)
+		Real maxIndex = 0; // the largest failure index of the step's breakable bonds (not an energy; reduced the same way)
+		std::array<Real, 16> roleMaxIndex {}; // the same per role, for the first 16 roles (maxFailureIndexByRole)
 	};
 	// A contiguous range of bonds, summing its forces into its own buffer (from offset) over the particles it touches.
 	struct Chunk {
@@ -107,6 +109,7 @@ public:
 		((bool,limitDt,true,,"Reduce :yref:`O.dt<Omega.dt>` to :yref:`criticalDt<ParallelBondEngine.criticalDt>` (with a warning) when it is larger."))
 		((Real,criticalDt,0,(Attr::readonly|Attr::noSave),"Time step below which the held bonds are guaranteed stable, $\\min\\sqrt{2m/k}$ over the particles' translations and rotations (Gershgorin's bound) [s]; updated when the bonds, the roles' stiffnesses or :yref:`O.dt<Omega.dt>` change."))
 		((Real,maxFailureIndex,0,(Attr::readonly|Attr::noSave),"Largest failure index (left side of Eq. 10, or of the role's :yref:`criterion<ParallelBondRole.criterion>`) over the breakable bonds in the last step, the bonds that broke in it included [-]: how near the interface is to its next break, at no extra cost."))
+		((std::vector<Real>,maxFailureIndexByRole,,(Attr::readonly|Attr::noSave),"``maxFailureIndex`` of each role in :yref:`roles<ParallelBondEngine.roles>` (0 for a role that cannot break or has no intact bond; NaN from the 17th role on) [-]: how near a given kind of bond (say the crack front's primary bonds) is to failure."))
 		((long,dtLimited,0,Attr::readonly,"How many times :yref:`O.dt<Omega.dt>` was reduced to :yref:`criticalDt<ParallelBondEngine.criticalDt>` [-]."))
 		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
 		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))

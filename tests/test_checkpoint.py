@@ -19,8 +19,7 @@ def _run(p, cls, prefix, steps=None, resume=False):
     """Build the test, optionally resume it, run it (*steps* steps, or to its target); returns
     (test, recorder, checkpoint); the checkpoint's ``check`` is the run's QuasiStaticCheck."""
     t = cls(p)
-    rec = runner.Recorder(t, interval=p.interval, quiet=True)
-    ckpt = runner.Checkpoint(t, rec, prefix, every=0, check=runner.QuasiStaticCheck(t, rec))
+    rec, _, _, ckpt = runner.attach(t, prefix, quiet=True, checkpoint=0)
     if resume:
         ckpt.load()
     if steps is None:
@@ -31,14 +30,15 @@ def _run(p, cls, prefix, steps=None, resume=False):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", ["DCB", "MMB"])
+@pytest.mark.parametrize("case", ["DCB", "DCB-controlled", "MMB"])
 def test_resumed_run_gives_the_uninterrupted_curve_and_breaks(case, tmp_path):
     """Stopped halfway (checkpoint), rebuilt in a fresh scene and resumed: every recorded row and
     every break (step, bond, release rates) equal to the uninterrupted run's, to the last bit.
     The MMB (crack faces under a collider, the lever's own state) is checked over its elastic
-    loading: the lever's rotation rate lives in the checkpoint's JSON."""
-    if case == "DCB":
-        p, cls = dcb.params("paper", **SMALL), dcb.DCB
+    loading: the lever's rotation rate lives in the checkpoint's JSON. The controlled DCB's speed
+    and the controller's state (its rows, its measured coefficient) come back too."""
+    if case.startswith("DCB"):
+        p, cls = dcb.params("paper", **SMALL, control=case == "DCB-controlled"), dcb.DCB
     else:
         p = mmb.params("fast", ratio=0.5, half_span=0.04, overhang=0.002, a0=0.025, layers=2,
                        model_width=2 * 0.78e-3, tip_correction=False, target=0.3e-3, interval=100)
@@ -46,6 +46,7 @@ def test_resumed_run_gives_the_uninterrupted_curve_and_breaks(case, tmp_path):
     prefix = str(tmp_path / "run")
     t, rec, ck = _run(p, cls, prefix)
     whole, whole_breaks, steps, checks = rec.table, breaks.break_record(t.lam.law), O.iter, ck.check.rows
+    controlled = ck.controller.rows if ck.controller else None
     assert case == "MMB" or len(checks) >= 2  # past the peak, and later
     assert case == "MMB" or len(whole_breaks["iter"]) > 5
     half = (steps // 2) // p.interval * p.interval
@@ -56,6 +57,7 @@ def test_resumed_run_gives_the_uninterrupted_curve_and_breaks(case, tmp_path):
     assert O.iter == steps
     assert np.array_equal(rec2.table, whole, equal_nan=True)  # the energy columns are nan (not tracked)
     assert ck2.check.rows == checks
+    assert controlled is None or ck2.controller.rows == controlled
     resumed = breaks.break_record(t2.lam.law)
     for key in ("iter", "ids", "GI", "GII", "energy"):
         assert np.array_equal(resumed[key], whole_breaks[key]), key

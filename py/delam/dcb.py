@@ -43,7 +43,9 @@ class DCBParams:
     criterion: str = "linear"      # the interface's mixed-mode criterion: linear (Eq. 10), power, BK
     alpha: float = 1.0             # exponent of the power criterion [-]
     eta: float = 1.0               # exponent of the BK criterion [-]
-    rate: float = 0.1              # m/s, opening rate of the two load points together
+    rate: float = 0.1              # m/s, opening rate of the two load points together (with control: at the start)
+    control: bool = False          # the load line's speed set in the run by delam.control.LoadingController
+                                   # (toward tolerance) instead of the fixed rate
     slow_from: float = None        # m, load-point displacement from which the rate is slow_rate (None: one rate)
     slow_rate: float = None        # m/s, the rate from slow_from on
     damping: float = 0.0           # NewtonIntegrator local damping [-]
@@ -57,7 +59,8 @@ class DCBParams:
     vtk: str = ""                  # VTK file prefix ("" = no VTK output)
     vtk_interval: int = 20000
     tolerance: float = 0.05        # the summary warns when the run's load strays further than this from
-                                   # the statics of its own crack state (runner.QuasiStaticCheck) [-]
+                                   # the statics of its own crack state (runner.QuasiStaticCheck); with
+                                   # control, the distance the controller aims at [-]
 
 
 #: DOFs held by the DEM at an arm's loaded end (YADE's blockedDOFs letters), the standard's hinge:
@@ -74,12 +77,14 @@ DOF_LETTERS = "xyzXYZ"
 #: Named presets: ``paper`` is the paper's setup. ``fast`` keeps the paper's material, layers and
 #: interface on a shorter specimen (L = 100 mm, a0 = 30 mm, so that its arms' bending period is
 #: shorter) sliced to two rows of particles, opened at a rate with local damping and the tip-energy
-#: correction: a DCB against LEFM in minutes. ``accurate`` is the same, opened more slowly. What
-#: each costs and how far each is from LEFM and from its quasi-static limit: doc/results.md.
+#: correction: a DCB against LEFM in minutes. ``accurate`` is the same, opened more slowly. Either
+#: with ``control=True`` lets the loading controller set the speed instead (delam.control; not yet
+#: the presets' default: doc/results.md). What each costs and how far each is from LEFM and from
+#: its quasi-static limit: doc/results.md.
 PRESETS = {
     "paper": {},
     "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, rate=0.5, damping=0.2,
-                 dt_safety=0.9, tip_correction=True),
+                 dt_safety=0.9, tip_correction=True, tolerance=0.05),
 }
 PRESETS["accurate"] = dict(PRESETS["fast"], rate=0.3, tolerance=0.02)
 
@@ -107,6 +112,10 @@ def check_params(p):
         check_positive("slow_rate", p.slow_rate)
     elif p.slow_rate is not None:
         raise ValueError(f"slow_rate ({p.slow_rate}) needs slow_from, the displacement it starts at")
+    if p.control and p.slow_from is not None:
+        raise ValueError("control: the loading controller sets the speed; a fixed schedule (slow_from) cannot go with it")
+    if not isinstance(p.control, bool):
+        raise ValueError(f"control must be True or False, got {p.control!r}")
     if not 0 <= p.damping < 1:
         raise ValueError(f"damping must lie in [0, 1), got {p.damping!r}")
     if p.dt_safety > 1.4:
@@ -129,10 +138,12 @@ class DCB:
 
     name = "DCB"
     displacement_name = "opening displacement"
+    front_roles = ("primary",)  # the roles whose failure advances the crack (delam.control)
 
     def __init__(self, p):
         check_params(p)
         self.p, self.engine = p, None  # the bond engine comes with install_engines, after the statics below
+        self.rate = p.rate  # the load line's speed now [m/s] (a controller changes it, _change_rate)
         self.h = p.thickness / 2
         self.d = self.h / p.layers
         model_width = p.model_width or p.width
@@ -199,11 +210,12 @@ class DCB:
 
     def checkpoint_state(self):
         """What a checkpoint must keep of the test beyond the scene file (``delam.runner.Checkpoint``):
-        nothing for the DCB (its Python attributes follow from the parameters)."""
-        return {}
+        for the DCB the load line's speed (the particles' velocities are in the scene file)."""
+        return dict(rate=self.rate)
 
     def restore_state(self, state):
         """Take back ``checkpoint_state``'s dict."""
+        self.rate = float(state.get("rate", self.p.rate))
 
     def rebind(self):
         """After the scene was loaded from a file: point the test at the loaded scene's bond
@@ -230,7 +242,7 @@ class DCB:
 
     @property
     def steps(self):
-        """Steps the run takes to the target displacement."""
+        """Steps the run takes to the target displacement (at the start rate if controlled)."""
         p = self.p
         if p.slow_from is None or p.slow_from >= p.target:
             return p.target / p.rate / O.dt
@@ -247,6 +259,7 @@ class DCB:
 
     def _change_rate(self, factor):
         """Multiply the loading rate by *factor*: the load lines' velocities."""
+        self.rate *= factor
         for i in self.loaded:
             O.bodies[i].state.vel = O.bodies[i].state.vel * factor
 

@@ -12,7 +12,8 @@ load-point move, ``static_load(f)`` the load [N] from the nodal forces. On that:
 - ``solve``: one such static solution, the pressed crack faces found by an active set;
 - ``tip_energy_share``: the share of the released energy that the crack-tip cell's own bonds held
   (the tip-energy correction of ``DCBParams.tip_correction``);
-- ``displacement_control``: the curve that the critical states give under displacement control.
+- ``displacement_control``: the curve that the critical states give under displacement control;
+- ``loading_frequency``: the Rayleigh frequency of the static loading mode (``delam.control``).
 """
 import math
 
@@ -142,8 +143,26 @@ def distance(test, load):
     load / static - 1 [-]."""
     d = test.displacement() * 1e3
     bonds, arr = statics.interface_bonds()
-    u, per_mm, _ = opening(test)
+    u, per_mm, energy = opening(test)
     index = float(statics.interface_response(arr, u)["failureIndex"].max()) * d * d if bonds else 0.0
     static = per_mm * d
     return dict(displacement=d, load=load, static=static, failure_index=index,
-                distance=load / static - 1 if static else math.nan)
+                distance=load / static - 1 if static else math.nan, frequency=rayleigh(u, energy))
+
+
+def rayleigh(u, energy):
+    """Rayleigh quotient of the displacement field *u* (N x 6 [m, rad]) that stores *energy* [J]:
+    omega = sqrt(2 energy / sum(m u^2 + I theta^2)) [rad/s], the frequency of a mode of that shape.
+    For the static field of the load-point move it is the loading mode's: a structure that follows
+    its static path at load-point speed v has kinetic energy K = U (v / (omega delta))^2."""
+    mass = np.array([b.state.mass for b in O.bodies])
+    inertia = np.array([tuple(b.state.inertia) for b in O.bodies])
+    modal = float(np.sum(mass * np.sum(u[:, :3] ** 2, axis=1)) + np.sum(inertia * u[:, 3:] ** 2))
+    return math.sqrt(2 * energy / modal) if modal > 0 else math.inf
+
+
+def loading_frequency(test):
+    """The Rayleigh frequency [rad/s] of *test*'s static loading mode with the bonds broken so far
+    (``rayleigh`` of ``opening``): one static solution."""
+    u, _, energy = opening(test)
+    return rayleigh(u, energy)

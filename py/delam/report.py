@@ -89,7 +89,15 @@ def summary_line(s):
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
             f"propagation RMS {rms}, wall {s['wall']:.0f} s, {s['steps']} steps, "
-            f"{s['particles']} particles, {s['bonds']} bonds" + quasi_static_text(s))
+            f"{s['particles']} particles, {s['bonds']} bonds" + control_text(s) + quasi_static_text(s))
+
+
+def control_text(s):
+    """The loading controller's part of the summary line (``delam.control``); empty for a fixed rate."""
+    if not s.get("controlled"):
+        return ""
+    return (f"; speed controlled, {s['rate_min']:.3g} to {s['rate_max']:.3g} m/s (distance from quasi-static "
+            f"{s['coefficient']:.2f} x v / (omega delta), measured)")
 
 
 def quasi_static_text(s):
@@ -103,7 +111,8 @@ def quasi_static_text(s):
     worst, tol = s["quasi_static_max"], s.get("tolerance")
     if tol is not None and abs(worst) > tol:
         text += (f"\nWARNING: the run strays {100 * worst:+.1f}% from quasi-static, beyond its tolerance "
-                 f"{100 * tol:.0f}%: open it more slowly (rate) for a quasi-static result")
+                 f"{100 * tol:.0f}%: " + ("lower the tolerance" if s.get("controlled") else "open it more slowly (rate)")
+                 + " for a quasi-static result")
     return text
 
 

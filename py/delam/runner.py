@@ -19,7 +19,7 @@ from delam import breaks, engines, report
 
 COLUMNS = [("displacement", "mm"), ("load", "N"), ("crack_primary", "mm"), ("crack_softening", "mm"),
            ("broken_primary", "-"), ("broken_softening", "-"), ("kinetic", "J"), ("elastic", "J"),
-           ("fracture", "J"), ("time", "s"), ("iter", "-")]
+           ("fracture", "J"), ("time", "s"), ("iter", "-"), ("rate", "m/s")]
 
 
 class Recorder:
@@ -45,7 +45,8 @@ class Recorder:
         kinetic = t.kinetic_energy()
         self.rows.append((t.displacement() * 1e3, t.load(), a1 * 1e3, a2 * 1e3, n1, n2, kinetic,
                           energy.get("bondElastic", math.nan) if O.trackEnergy else math.nan,
-                          energy.get("bondFracture", 0.0) if O.trackEnergy else math.nan, O.time, O.iter))
+                          energy.get("bondFracture", 0.0) if O.trackEnergy else math.nan, O.time, O.iter,
+                          getattr(t, "rate", math.nan)))
         now = time.time()
         if not self.quiet and now - self.last_report >= self.report:
             frac = max(t.displacement() / t.target, 1e-9)
@@ -83,8 +84,9 @@ class QuasiStaticCheck:
 
     COLUMNS = ("displacement", "load", "static", "failure_index", "distance")
 
-    def __init__(self, test, recorder, drop=0.02, after=4):
+    def __init__(self, test, recorder, drop=0.02, after=4, controller=None):
         self.test, self.recorder, self.drop, self.after = test, recorder, drop, after
+        self.controller = controller  # a delam.control.LoadingController that learns from each check
         self.rows, self.highest = [], 0.0
         self.next = self.step = None  # displacement of the next check and the spacing of the later ones [mm]
         # on the recorder's samples, before its pause at the target: a PyRunner after it could run
@@ -110,9 +112,20 @@ class QuasiStaticCheck:
 
     def check(self, load):
         """One check at the current state, the run's *load* [N] against its statics: a row."""
-        from delam import quasistatic
-        out = quasistatic.distance(self.test, load)
+        out = self.measure(load)
         self.rows.append(tuple(float(out[c]) for c in self.COLUMNS))
+
+    def measure(self, load=None):
+        """``quasistatic.distance`` now, for *load* [N] (the median of the recorder's last
+        ``report.SMOOTHING_WINDOW`` samples if None); the controller, if any, calibrates on it."""
+        from delam import quasistatic
+        window = report.SMOOTHING_WINDOW
+        if load is None:
+            load = float(np.median([r[1] for r in self.recorder.rows[-window:]]))
+        out = quasistatic.distance(self.test, load)
+        if self.controller is not None:
+            self.controller.calibrate(out, window * self.recorder.interval)
+        return out
 
     def state(self):
         """What a checkpoint keeps."""
@@ -210,8 +223,9 @@ class Checkpoint:
     PREFIX-checkpoint.json, the Python side (the recorder's rows, the test's own state such as
     the MMB lever's rotation rate). Both are written by one PyRunner call, between two steps."""
 
-    def __init__(self, test, recorder, prefix, every=300.0, check=None):
+    def __init__(self, test, recorder, prefix, every=300.0, check=None, controller=None):
         self.test, self.recorder, self.prefix, self.check = test, recorder, prefix, check
+        self.controller = controller
         if every:
             test.add_runner(self.save, None, "delamCheckpoint", real_period=every)
 
@@ -227,7 +241,8 @@ class Checkpoint:
         O.save(scene + ".tmp.bin.gz")
         with open(state + ".tmp", "w") as f:
             json.dump(dict(iter=O.iter, rows=self.recorder.rows, test=self.test.checkpoint_state(),
-                           params=asdict(self.test.p), check=self.check.state() if self.check else None), f)
+                           params=asdict(self.test.p), check=self.check.state() if self.check else None,
+                           controller=self.controller.state() if self.controller else None), f)
         os.replace(scene + ".tmp.bin.gz", scene)
         os.replace(state + ".tmp", state)
 
@@ -259,6 +274,8 @@ class Checkpoint:
         self.test.restore_state(saved["test"])
         if self.check is not None and saved.get("check"):
             self.check.restore(saved["check"])
+        if self.controller is not None and saved.get("controller"):
+            self.controller.restore(saved["controller"])
         self.test.rebind()
 
 
@@ -284,39 +301,61 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
     its checkpoint."""
     t0 = time.time()
     test = test_class(p)
-    rec = Recorder(test, interval=p.interval, quiet=quiet)
-    check = QuasiStaticCheck(test, rec)
-    ckpt = Checkpoint(test, rec, prefix, checkpoint, check)
+    rec, check, controller, ckpt = attach(test, prefix, quiet, checkpoint)
     if resume:
         ckpt.load()
         if not quiet:
             print(f"{test.name}: resumed from {ckpt.paths[0]} at step {O.iter}, "
                   f"{test.displacement() * 1e3:.3f} mm", flush=True)
     elif not quiet:
+        steps = (f"the load line's speed controlled toward {100 * p.tolerance:g}% from quasi-static, from {p.rate:g} m/s"
+                 if controller else f"{test.steps:.3g} steps")
         print(f"{test.name}: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
-              f"{test.steps:.3g} steps to {p.target * 1e3:g} mm", flush=True)
+              f"{steps} to {p.target * 1e3:g} mm", flush=True)
     try:
         run(rec)
     except Interrupted as stop:
         ckpt.save()
-        write_outputs(test, rec, prefix, check)
+        write_outputs(test, rec, prefix, check, controller)
         print(f"{test.name}: {stop} at step {O.iter}, {test.displacement() * 1e3:.3f} mm; wrote {prefix}.csv, "
               f"{prefix}-breaks.csv, {prefix}.png and the checkpoint {ckpt.paths[0]} (run again with --resume to continue)",
               flush=True)
         raise SystemExit(128 + stop.signum)
     wall = time.time() - t0
-    table = write_outputs(test, rec, prefix, check)
+    table = write_outputs(test, rec, prefix, check, controller)
     ckpt.remove()  # finished: nothing to resume
-    return test, table, dict(report.summary(test, table, wall, O.iter), **check.summary())
+    summary = dict(report.summary(test, table, wall, O.iter), **check.summary())
+    return test, table, dict(summary, **(controller.summary() if controller else dict(controlled=False)))
 
 
-def write_outputs(test, rec, prefix, check=None):
+def attach(test, prefix, quiet=False, checkpoint=300.0):
+    """What a run of *test* records and does beside the physics, in this order: its ``Recorder``,
+    the ``delam.control.LoadingController`` if its parameters ask for ``control``, the
+    ``QuasiStaticCheck`` (which calibrates the controller; its first calibration when the crack
+    front nears failure) and the ``Checkpoint`` (every *checkpoint* s, 0: none). Returns
+    (recorder, check, controller or None, checkpoint)."""
+    p = test.p
+    rec = Recorder(test, interval=p.interval, quiet=quiet)
+    controller = None
+    if getattr(p, "control", False):
+        from delam.control import LoadingController
+        controller = LoadingController(test, p.tolerance)
+    check = QuasiStaticCheck(test, rec, controller=controller)
+    if controller is not None:
+        controller.on_near.append(lambda: check.measure(test.load()))
+    return rec, check, controller, Checkpoint(test, rec, prefix, checkpoint, check, controller)
+
+
+def write_outputs(test, rec, prefix, check=None, controller=None):
     """PREFIX.csv (the recorder's rows), PREFIX-breaks.csv, PREFIX-quasistatic.csv (the
-    ``QuasiStaticCheck`` rows, if given) and PREFIX.png of what was run; returns the table."""
+    ``QuasiStaticCheck`` rows, if given), PREFIX-control.csv (the ``LoadingController``'s, if
+    given) and PREFIX.png of what was run; returns the table."""
     table = rec.table
     rec.write_csv(prefix + ".csv")
     if check is not None:
         check.write_csv(prefix + "-quasistatic.csv")
+    if controller is not None:
+        controller.write_csv(prefix + "-control.csv")
     write_breaks(test.lam.law, prefix + "-breaks.csv")
     report.plot(test, table, prefix + ".png")
     return table

@@ -1,0 +1,198 @@
+"""The loading controller: the load line moves as fast as the run's own physics allows.
+
+A DEM run is opened far faster than a lab test, and what that costs is the load's distance from
+the quasi-static limit (``delam.runner.QuasiStaticCheck``). For a structure that follows its
+static path, the natural measure of its speed is the dimensionless rate
+
+    epsilon = v / (omega delta)
+
+(v the load-point speed, delta its displacement, omega the Rayleigh frequency of the static
+loading mode, ``delam.quasistatic.rayleigh``): the lag of a dynamic state behind the static one
+as a fraction of the displacement, and exactly sqrt(K / U) for the kinetic energy K of the static
+path's motion against its strain energy U. The load's distance from quasi-static grows in
+proportion to it.
+
+``LoadingController`` sets v = epsilon omega delta every *period* steps:
+
+- omega is measured in the run: one static solution of the lattice when the controller starts,
+  again whenever *update* more primary bonds have broken, and at every quasi-static check (the
+  crack's growth lowers it);
+- epsilon is ``free`` while no bond of the crack front is near failure (the largest failure index,
+  left side of Eq. 10, of the test's ``front_roles`` below ``near``; from
+  ``ParallelBondEngine.maxFailureIndexByRole``): only the dynamics must be small when the front
+  nears failure; and ``tolerance / coefficient`` from then on, where *coefficient* is the ratio
+  of the load's distance from quasi-static to epsilon, measured by the run itself: a quasi-static
+  check at the first step near failure (before the peak) and each of ``QuasiStaticCheck``'s
+  later checks (``calibrate``);
+- epsilon moves to its new value smoothly, with the time constant half a period of the loading
+  mode (pi / omega), so that the change of speed does not itself excite the specimen.
+
+Before the load line has moved, v is the start rate (``DCBParams.rate``), and it never falls below
+it until the front nears failure, nor below a tenth of it after (an undamped run still
+progresses); it never exceeds ``v_max``, a speed at which the load line moves 1/1000 of a
+particle diameter per step. The measured sqrt(K / U) is recorded beside epsilon: the difference is
+the energy of vibrations and of breaks not yet damped. Nothing comes from the test's LEFM answer;
+the test supplies its measurements (load, displacement, kinetic energy, its crack front's roles),
+its statics (``delam.quasistatic``) and ``_change_rate``.
+"""
+import math
+
+import numpy as np
+from yade import O
+
+#: The load's distance from quasi-static per unit epsilon used until the run has measured its own
+#: (``LoadingController.calibrate``): larger than the main job's measured ratio (doc/results.md).
+COEFFICIENT = 5.0
+#: The crack front's failure index from which the controller aims at the tolerance: the load at
+#: about 55% of the front's breaking load (the index grows with the square of the load).
+NEAR = 0.3
+#: epsilon before that: the time from NEAR to failure at that speed, 0.83 delta / v, is about three
+#: periods of the loading mode, enough to slow down smoothly.
+FREE = 0.04
+
+
+class LoadingController:
+    """Sets the speed of *test*'s load line every *period* steps (module docstring). *tolerance*
+    [-]: the distance from quasi-static the run aims at (``DCBParams.tolerance``). The test must
+    provide ``load()``, ``displacement()``, ``kinetic_energy()``, ``broken_counts()``, ``scale``,
+    ``d`` (particle diameter [m]), ``rate`` (the load line's speed now [m/s]), ``_change_rate``,
+    ``engine`` and ``front_roles`` (names of the roles whose failure advances the crack).
+
+    ``rows`` records every control step (``COLUMNS``)."""
+
+    COLUMNS = ("iter", "displacement", "rate", "ratio", "failure_index", "epsilon", "frequency",
+               "broken_primary")
+    UNITS = ("-", "mm", "m/s", "-", "-", "-", "rad/s", "-")
+
+    def __init__(self, test, tolerance, period=100, near=None, free=None, update=3):
+        near = NEAR if near is None else near
+        free = FREE if free is None else free
+        for name, value in (("tolerance", tolerance), ("near", near), ("free", free)):
+            if not (isinstance(value, (int, float)) and 0 < value < 1):
+                raise ValueError(f"{name} must lie in (0, 1), got {value!r}")
+        if not (isinstance(update, int) and update >= 1):
+            raise ValueError(f"update must be an integer >= 1, got {update!r}")
+        self.test, self.tolerance, self.near, self.free, self.update = test, tolerance, near, free, update
+        self.period = period
+        self.coefficient, self.calibrations = COEFFICIENT, []  # (displacement [mm], distance, epsilon, coefficient)
+        self.start_rate = test.rate
+        self.v_max = 1e-3 * test.d / O.dt
+        self.rows, self.was_near, self.epsilon = [], False, free
+        self.omega, self.omega_at = self._frequency(), 0  # and the primary breaks it was measured with
+        self.on_near = []  # called once, at the first control step near failure (the calibration check)
+        test.add_runner(self.control, period, "delamLoadingController")
+
+    def _frequency(self):
+        from delam import quasistatic
+        return quasistatic.loading_frequency(self.test)
+
+    # --- what it measures --------------------------------------------------------------------
+    def ratio(self):
+        """The measured sqrt(K / U) now [-], U = P delta / 2 / scale (inf before the structure
+        carries load)."""
+        t = self.test
+        strain = 0.5 * t.load() * t.displacement() / t.scale
+        return math.sqrt(t.kinetic_energy() / strain) if strain > 0 else math.inf
+
+    def failure_index(self):
+        """The largest failure index of the crack front's intact bonds in the last step [-] (inf if
+        the scene has no bond engine to report it: the controller is then near failure at once)."""
+        engine = self.test.engine
+        if engine is None:
+            return math.inf
+        by_role = engine.maxFailureIndexByRole
+        values = [by_role[k] for k, r in enumerate(engine.roles) if r.name in self.test.front_roles and k < len(by_role)]
+        return max(values) if values else engine.maxFailureIndex
+
+    def target(self):
+        """The epsilon aimed at now: ``free`` before the front nears failure, ``tolerance /
+        coefficient`` from then on (never faster than ``free``)."""
+        slow = self.tolerance / self.coefficient
+        return min(slow, self.free) if self.was_near else max(slow, self.free)
+
+    # --- what it does -----------------------------------------------------------------------
+    def control(self):
+        """One control step (a PyRunner every *period* steps)."""
+        t = self.test
+        index, broken = self.failure_index(), t.broken_counts()[0]
+        if not self.was_near and index >= self.near:
+            self.was_near = True
+            for hook in self.on_near:
+                hook()
+        if broken >= self.omega_at + self.update:
+            self.omega, self.omega_at = self._frequency(), broken
+        # epsilon relaxes toward its target with the time constant pi / omega (in log: ratios matter)
+        share = min(1.0, self.period * O.dt * self.omega / math.pi)
+        self.epsilon *= (self.target() / self.epsilon) ** share
+        floor = 0.1 * self.start_rate if self.was_near else self.start_rate
+        new = min(max(self.epsilon * self.omega * t.displacement(), floor), self.v_max)
+        if new != t.rate:
+            t._change_rate(new / t.rate)
+        self.rows.append((O.iter, t.displacement() * 1e3, t.rate, self.ratio(), index, self.epsilon, self.omega,
+                          broken))
+
+    def calibrate(self, check, window):
+        """Learn from a quasi-static check (``delam.quasistatic.distance``'s dict *check*) made over
+        the last *window* steps: omega becomes the check's Rayleigh frequency, and the coefficient
+        |distance| / epsilon (epsilon the mean over those steps), but at least ``COEFFICIENT`` at
+        the first check (before the peak, where the distance is smaller than at it), and at the
+        later ones at least half of it and half the previous coefficient (a check that finds little
+        inertia is no reason to run much faster at once)."""
+        self.omega, self.omega_at = float(check["frequency"]), self.test.broken_counts()[0]
+        distance = float(check["distance"])
+        start = O.iter - window
+        recent = [row[5] for row in self.rows if row[0] >= start]
+        if not recent or not math.isfinite(distance):
+            return
+        eps = float(np.mean(recent))
+        measured = abs(distance) / eps
+        floor = COEFFICIENT if not self.calibrations else max(0.5 * COEFFICIENT, 0.5 * self.coefficient)
+        self.coefficient = max(measured, floor)
+        self.calibrations.append((self.test.displacement() * 1e3, distance, eps, self.coefficient))
+
+    # --- checkpoints and outputs -------------------------------------------------------------
+    def state(self):
+        """What a checkpoint keeps."""
+        return dict(rows=self.rows, coefficient=self.coefficient, calibrations=self.calibrations,
+                    was_near=self.was_near, start_rate=self.start_rate, epsilon=self.epsilon,
+                    omega=self.omega, omega_at=self.omega_at)
+
+    def restore(self, state):
+        """Continue from a checkpoint's *state*."""
+        self.rows = [tuple(r) for r in state["rows"]]
+        self.calibrations = [tuple(c) for c in state["calibrations"]]
+        for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at"):
+            setattr(self, key, state[key])
+
+    def summary(self):
+        """dict: ``controlled`` (True), ``rate_min``, ``rate_max`` [m/s] (the speeds it used),
+        ``coefficient`` (the last measured distance per unit epsilon) [-], ``epsilon`` (at the end)
+        [-], ``rate_swings`` (how often the speed turned between rising and falling after a
+        change of more than 10%: ``swings``) [-] and ``calibrations`` (quasi-static checks it
+        learnt from) [-]."""
+        rates = np.array([r[2] for r in self.rows]) if self.rows else np.array([self.test.rate])
+        return dict(controlled=True, rate_min=float(rates.min()), rate_max=float(rates.max()),
+                    coefficient=self.coefficient, epsilon=self.epsilon, rate_swings=len(swings(rates)),
+                    calibrations=len(self.calibrations))
+
+    def write_csv(self, path):
+        """Write ``rows`` to *path* (COLUMNS with units); returns *path*."""
+        header = ",".join(f"{c}[{u}]" for c, u in zip(self.COLUMNS, self.UNITS))
+        np.savetxt(path, np.array(self.rows, float).reshape(-1, len(self.COLUMNS)), delimiter=",",
+                   header=header, comments="", fmt="%.9g")
+        return path
+
+
+def swings(rates, least=0.1):
+    """The swings of a speed history *rates*: the relative changes between its successive turning
+    points (from rising to falling or back) larger than *least* [-]; a controller that oscillates
+    on its own has many, one that answers the crack's breaks about two per break."""
+    log = np.log(np.asarray(rates, float))
+    d = np.diff(log)
+    d = d[d != 0]
+    if len(d) < 2:
+        return np.array([])
+    level = np.cumsum(np.r_[log[0], d])
+    turns = np.r_[0, np.flatnonzero(np.sign(d[1:]) != np.sign(d[:-1])) + 1, len(d)]
+    changes = np.abs(np.diff(level[turns]))
+    return np.expm1(changes[changes > math.log1p(least)])

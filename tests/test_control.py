@@ -1,0 +1,80 @@
+"""The loading controller (delam.control): the run sets its load line's speed from the measured
+frequency of its loading mode, its displacement and the crack front's failure index, toward a
+tolerance on its distance from quasi-static, and stays stable on hard cases (a stiff interface,
+a short specimen, no damping)."""
+import math
+
+import numpy as np
+import pytest
+
+from delam import control, dcb, runner
+
+SMALL = dict(layers=2, model_width=1.08e-3, length=0.03, a0=0.01, damping=0.2, target=1.5e-3, interval=100,
+             control=True)
+
+
+def _run(tmp_path, name, **kw):
+    p = dcb.params("paper", **{**SMALL, **kw})
+    test, table, s = runner.run_test(p, dcb.DCB, prefix=str(tmp_path / name), quiet=True, checkpoint=0)
+    rows = np.loadtxt(tmp_path / f"{name}-control.csv", delimiter=",", skiprows=1, ndmin=2)
+    return test, table, s, rows
+
+
+@pytest.mark.slow
+def test_controlled_run_meets_its_tolerance_and_measures_its_coefficient(tmp_path):
+    """A small DCB under control toward 5%: its own checks past the peak and after it are within
+    the tolerance (with 1% for the checks' own scatter), the coefficient it used was measured in
+    the run (not the default), and the speed rose above the start rate before the crack front
+    neared failure and fell after."""
+    test, table, s, rows = _run(tmp_path, "c", tolerance=0.05, rate=0.1)
+    assert s["controlled"] and s["quasi_static_checks"] >= 4
+    checks = np.loadtxt(tmp_path / "c-quasistatic.csv", delimiter=",", skiprows=1, ndmin=2)[:, -1]
+    # past the peak; after it the median (a check that falls on a crack jump sees the arm's own
+    # relaxation, whatever the speed: doc/results.md)
+    assert abs(checks[0]) < 0.06 and np.median(np.abs(checks[1:])) < 0.05
+    assert s["coefficient"] != control.COEFFICIENT
+    first = int(np.argmax(rows[:, 4] >= control.NEAR))  # the first control step near failure
+    assert first > 0
+    free, slow = rows[:first, 2], rows[first:, 2]
+    assert free.max() > 0.1 * 1.5  # it sped up while nothing was near failure
+    assert slow[-1] < free.max()  # and is slower where the front breaks
+    assert table[-1, 0] >= 1.5 - 1e-6  # it reached the target
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", [dict(kn=1.2e13), dict(length=0.02, a0=0.006), dict(damping=0.0)],
+                         ids=["stiff-interface", "short-specimen", "undamped"])
+def test_controller_is_stable_on_hard_cases(tmp_path, case):
+    """A stiff interface (12,000 GPa/m), a very short specimen and an undamped run: the speed
+    turns between rising and falling (after more than 10%) only where it measured something new:
+    at most once per update of the frequency (every 3 primary breaks) and per quasi-static check
+    it learnt from, and twice more; the run reaches its target with primary bonds broken; and
+    before the front nears failure, once the load line has moved a particle diameter's 1/20, the
+    measured r = sqrt(K/U) keeps the dynamic deflection r delta within 10% of the displacement at
+    which the front would fail, and where damped r stays within twice the controller's epsilon
+    (K at most 4 times the kinetic energy of the static path's motion)."""
+    test, table, s, rows = _run(tmp_path, "h", tolerance=0.05, **case)
+    assert table[-1, 0] >= 1.5 - 1e-6 and test.broken_counts()[0] > 0
+    updates = np.count_nonzero(np.diff(rows[:, 6]) != 0)  # new measurements of the frequency
+    assert len(control.swings(rows[:, 2])) <= updates + s["calibrations"] + 2
+    before = np.arange(len(rows)) < np.argmax(rows[:, 4] >= control.NEAR)  # until the front first nears failure
+    free = before & (rows[:, 1] > 0.05 * test.d * 1e3)
+    # the dynamic deflection r delta within 10% of the displacement delta / sqrt(F) at which the
+    # front would fail: the failure index's dynamic overshoot below 21%
+    assert np.all(rows[free, 3] * np.sqrt(rows[free, 4]) <= 0.1)
+    if test.p.damping > 0:  # and, damped, the start-up's vibrations are gone
+        assert np.all(rows[free, 3] <= 2 * rows[free, 5])
+
+
+def test_controller_rejects_bad_settings():
+    """Bad controller settings raise ValueError naming the setting, before anything is built; a
+    fixed schedule cannot be combined with control."""
+    class Stub:
+        rate, d = 0.1, 1e-3
+    for kw, name in ((dict(tolerance=0.0), "tolerance"), (dict(tolerance=1.5), "tolerance"),
+                     (dict(tolerance=0.05, near=1.2), "near"), (dict(tolerance=0.05, free=0.0), "free"),
+                     (dict(tolerance=0.05, update=0), "update")):
+        with pytest.raises(ValueError, match=name):
+            control.LoadingController(Stub(), **kw)
+    with pytest.raises(ValueError, match="control"):
+        dcb.DCB(dcb.params("fast", control=True, slow_from=1e-3, slow_rate=0.1))
