@@ -4,8 +4,9 @@
     scripts/yade-env yade -n -x scripts/bench_accuracy.py report   # the table again from bench_accuracy/
 
 Every case is the ``fast`` DCB geometry (the paper's material, 3 layers per arm, seven-bond interface,
-L = 100 mm, a0 = 30 mm, a two-row slice, with the tip-energy correction), the two presets and a
-ladder with one knob changed from its base (time-step safety 0.6):
+L = 100 mm, a0 = 30 mm, a two-row slice, with the tip-energy correction), the two presets (their
+speed set by the loading controller, ``delam.control``), their former fixed rates, and a
+ladder with one knob changed from its base (a fixed rate, time-step safety 0.6):
 opening rate, local damping, density (mass) scaling, time-step safety factor, representative
 layers, model width. A slow, damped run is the converged reference; the same with 4 layers is the
 convergence in layers. Each case runs in its own
@@ -28,11 +29,13 @@ import numpy as np
 
 #: name -> overrides of the ``fast`` preset. ``reference`` first: the others are compared with it.
 #: The ladder changes one knob at a time from LADDER (the fast geometry at 1 m/s, time-step safety 0.6).
-LADDER = dict(dt_safety=0.6, rate=1.0)
+LADDER = dict(dt_safety=0.6, rate=1.0, control=False)
 CASES = {
     "reference (0.25 m/s)": dict(LADDER, rate=0.25),
-    "fast preset (0.5 m/s, dt safety 0.9)": {},
-    "accurate preset (0.3 m/s, dt safety 0.9)": dict(rate=0.3),
+    "fast preset (controlled, 5%, dt safety 0.9)": {},
+    "accurate preset (controlled, 2%, dt safety 0.9)": dict(tolerance=0.02),
+    "fixed 0.5 m/s, dt safety 0.9 (the former fast preset)": dict(control=False, rate=0.5),
+    "fixed 0.3 m/s, dt safety 0.9 (the former accurate preset)": dict(control=False, rate=0.3),
     "ladder base (1 m/s)": dict(LADDER),
     "rate 0.5 m/s": dict(LADDER, rate=0.5),
     "rate 2 m/s": dict(LADDER, rate=2.0),

@@ -22,17 +22,19 @@ def _run(tmp_path, name, **kw):
 
 @pytest.mark.slow
 def test_controlled_run_meets_its_tolerance_and_measures_its_coefficient(tmp_path):
-    """A small DCB under control toward 5%: its own checks past the peak and after it are within
-    the tolerance (with 1% for the checks' own scatter), the coefficient it used was measured in
-    the run (not the default), and the speed rose above the start rate before the crack front
-    neared failure and fell after."""
+    """A small DCB under control toward 5%: its peak load is within 5% of the lattice's own
+    quasi-static limit (sequential linear statics of the same lattice, a fresh scene), its own
+    checks after the peak have a median within the tolerance (a check that falls on a crack jump
+    sees the arm's own relaxation, whatever the speed: doc/results.md), and the speed rose above
+    the start rate before the crack front neared failure and fell after."""
+    from delam import quasistatic
     test, table, s, rows = _run(tmp_path, "c", tolerance=0.05, rate=0.1)
     assert s["controlled"] and s["quasi_static_checks"] >= 4
     checks = np.loadtxt(tmp_path / "c-quasistatic.csv", delimiter=",", skiprows=1, ndmin=2)[:, -1]
-    # past the peak; after it the median (a check that falls on a crack jump sees the arm's own
-    # relaxation, whatever the speed: doc/results.md)
-    assert abs(checks[0]) < 0.06 and np.median(np.abs(checks[1:])) < 0.05
-    assert s["coefficient"] != control.COEFFICIENT
+    assert np.median(np.abs(checks[1:])) < 0.05
+    static = quasistatic.crack_growth(dcb.DCB(test.p), breaks=60, until=test.p.target)
+    peak = quasistatic.displacement_control(static)[1].max()
+    assert s["peak_load"] == pytest.approx(peak, rel=0.05)
     first = int(np.argmax(rows[:, 4] >= control.NEAR))  # the first control step near failure
     assert first > 0
     free, slow = rows[:first, 2], rows[first:, 2]

@@ -14,22 +14,26 @@ proportion to it.
 
 ``LoadingController`` sets v = epsilon omega delta every *period* steps:
 
-- omega is measured in the run: one static solution of the lattice when the controller starts,
-  again whenever *update* more primary bonds have broken, and at every quasi-static check (the
-  crack's growth lowers it);
+- omega is measured in the run: by one static solution of the lattice when the controller
+  starts, then as the Rayleigh quotient of the run's own displacement field whenever *update*
+  more primary bonds have broken and at every quasi-static check (the crack's growth lowers it);
 - epsilon is ``free`` while no bond of the crack front is near failure (the largest failure index,
   left side of Eq. 10, of the test's ``front_roles`` below ``near``; from
   ``ParallelBondEngine.maxFailureIndexByRole``): only the dynamics must be small when the front
   nears failure; and ``tolerance / coefficient`` from then on, where *coefficient* is the ratio
-  of the load's distance from quasi-static to epsilon, measured by the run itself: a quasi-static
-  check at the first step near failure (before the peak) and each of ``QuasiStaticCheck``'s
-  later checks (``calibrate``);
-- epsilon moves to its new value smoothly, with the time constant half a period of the loading
-  mode (pi / omega), so that the change of speed does not itself excite the specimen.
+  of the load's distance from quasi-static to epsilon, ``COEFFICIENT`` or the largest the run
+  itself has measured: by a quasi-static check at the first step near failure (before the peak)
+  and at each of ``QuasiStaticCheck``'s later checks (``calibrate``);
+- before the front nears failure the speed is at least the one it will have there: ``free``
+  omega delta_near, delta_near the displacement at which the intact lattice's statics put the
+  front's failure index at ``near`` (the speed of the static path is then constant, and the
+  start-up's vibration, v / omega, is within ``free`` of delta_near);
+- the speed moves toward its aim smoothly, with the time constant half a period of the loading
+  mode (pi / omega), from the start rate (``DCBParams.rate``) on, so that a change of speed does
+  not itself excite the specimen.
 
-Before the load line has moved, v is the start rate (``DCBParams.rate``), and it never falls below
-it until the front nears failure, nor below a tenth of it after (an undamped run still
-progresses); it never exceeds ``v_max``, a speed at which the load line moves 1/1000 of a
+After the front has neared failure the speed never falls below a tenth of the start rate (an
+undamped run still progresses); it never exceeds ``v_max``, a speed at which the load line moves 1/1000 of a
 particle diameter per step. The measured sqrt(K / U) is recorded beside epsilon: the difference is
 the energy of vibrations and of breaks not yet damped. Nothing comes from the test's LEFM answer;
 the test supplies its measurements (load, displacement, kinetic energy, its crack front's roles),
@@ -41,14 +45,16 @@ import numpy as np
 from yade import O
 
 #: The load's distance from quasi-static per unit epsilon used until the run has measured its own
-#: (``LoadingController.calibrate``): larger than the main job's measured ratio (doc/results.md).
-COEFFICIENT = 5.0
+#: (``LoadingController.calibrate``): above the ratios that the main job and the tests' small DCB
+#: measured at their peaks and after (3.7 to 7.7, doc/results.md).
+COEFFICIENT = 8.0
 #: The crack front's failure index from which the controller aims at the tolerance: the load at
 #: about 55% of the front's breaking load (the index grows with the square of the load).
 NEAR = 0.3
-#: epsilon before that: the time from NEAR to failure at that speed, 0.83 delta / v, is about three
-#: periods of the loading mode, enough to slow down smoothly.
-FREE = 0.04
+#: epsilon before that (kinetic energy of the static path 1% of the strain energy): slowing down to
+#: the tolerance's epsilon takes about a period of the loading mode, within the 0.83 delta / v
+#: (some eight periods) from NEAR to failure.
+FREE = 0.1
 
 
 class LoadingController:
@@ -78,13 +84,47 @@ class LoadingController:
         self.start_rate = test.rate
         self.v_max = 1e-3 * test.d / O.dt
         self.rows, self.was_near, self.epsilon = [], False, free
-        self.omega, self.omega_at = self._frequency(), 0  # and the primary breaks it was measured with
+        self.omega, self.omega_at, self.free_rate = self._start()
         self.on_near = []  # called once, at the first control step near failure (the calibration check)
         test.add_runner(self.control, period, "delamLoadingController")
 
+    def _start(self):
+        """(omega [rad/s], 0 primary breaks, the free phase's speed [m/s]) from one static solution
+        of the intact lattice: its Rayleigh frequency (``delam.quasistatic.rayleigh``) and the
+        displacement at which the front would reach ``near`` (its failure index grows with the
+        square of the displacement); the free phase moves at epsilon = ``free`` there."""
+        from delam import quasistatic, statics
+        t = self.test
+        u, _, energy = quasistatic.opening(t)
+        omega = quasistatic.rayleigh(u, energy)
+        bonds, arr = statics.interface_bonds()
+        front = np.array([arr["roles"][k].name in t.front_roles for k in arr["role"]], bool) if bonds else []
+        index = statics.interface_response(arr, u)["failureIndex"][front] if np.any(front) else []
+        per_mm = float(np.max(index)) if len(index) else 0.0  # at a 1 mm load-point move
+        if per_mm <= 0:
+            return omega, 0, t.rate
+        near = math.sqrt(self.near / per_mm) * 1e-3  # m
+        return omega, 0, max(self.free * omega * near, t.rate)
+
     def _frequency(self):
+        """omega now [rad/s]: before the load line has moved, the Rayleigh frequency of the static
+        loading mode (one static solution, ``delam.quasistatic.loading_frequency``); after, the
+        Rayleigh quotient of the run's own displacement field (the particles' displacements and
+        rotations from their reference state, ``State.displ`` and ``State.rot``, storing
+        U = P delta / 2 / scale): the statics of a broken lattice leave the DOFs that lost their
+        bonds undetermined, the run does not."""
         from delam import quasistatic
-        return quasistatic.loading_frequency(self.test)
+        t = self.test
+        strain = 0.5 * t.load() * t.displacement() / t.scale
+        if strain <= 0:
+            return quasistatic.loading_frequency(t)
+        states = [b.state for b in O.bodies]
+        mass = np.array([s.mass for s in states])
+        inertia = np.array([tuple(s.inertia) for s in states])
+        displ = np.array([tuple(s.displ()) for s in states])
+        rot = np.array([tuple(s.rot()) for s in states])
+        modal = float(np.sum(mass * np.sum(displ ** 2, axis=1)) + np.sum(inertia * rot ** 2))
+        return math.sqrt(2 * strain / modal) if modal > 0 else self.omega
 
     # --- what it measures --------------------------------------------------------------------
     def ratio(self):
@@ -121,33 +161,32 @@ class LoadingController:
                 hook()
         if broken >= self.omega_at + self.update:
             self.omega, self.omega_at = self._frequency(), broken
-        # epsilon relaxes toward its target with the time constant pi / omega (in log: ratios matter)
+        delta = t.displacement()
+        floor = 0.1 * self.start_rate if self.was_near else self.free_rate
+        aim = min(max(self.target() * self.omega * delta, floor), self.v_max)
+        # the speed relaxes toward its aim with the time constant pi / omega (in log: ratios matter)
         share = min(1.0, self.period * O.dt * self.omega / math.pi)
-        self.epsilon *= (self.target() / self.epsilon) ** share
-        floor = 0.1 * self.start_rate if self.was_near else self.start_rate
-        new = min(max(self.epsilon * self.omega * t.displacement(), floor), self.v_max)
+        new = t.rate * (aim / t.rate) ** share
         if new != t.rate:
             t._change_rate(new / t.rate)
-        self.rows.append((O.iter, t.displacement() * 1e3, t.rate, self.ratio(), index, self.epsilon, self.omega,
-                          broken))
+        self.epsilon = t.rate / (self.omega * delta) if delta > 0 else math.inf
+        self.rows.append((O.iter, delta * 1e3, t.rate, self.ratio(), index, self.epsilon, self.omega, broken))
 
     def calibrate(self, check, window):
         """Learn from a quasi-static check (``delam.quasistatic.distance``'s dict *check*) made over
-        the last *window* steps: omega becomes the check's Rayleigh frequency, and the coefficient
-        |distance| / epsilon (epsilon the mean over those steps), but at least ``COEFFICIENT`` at
-        the first check (before the peak, where the distance is smaller than at it), and at the
-        later ones at least half of it and half the previous coefficient (a check that finds little
-        inertia is no reason to run much faster at once)."""
-        self.omega, self.omega_at = float(check["frequency"]), self.test.broken_counts()[0]
+        the last *window* steps: omega is measured again (``_frequency``), and the coefficient
+        |distance| / epsilon (epsilon the median over those steps) if that is larger: the checks
+        scatter (a check that falls on a crack jump sees the arm's own relaxation), so the run
+        only ever slows down for them, and never speeds up on a check that found little inertia."""
+        self.omega, self.omega_at = self._frequency(), self.test.broken_counts()[0]
         distance = float(check["distance"])
         start = O.iter - window
         recent = [row[5] for row in self.rows if row[0] >= start]
         if not recent or not math.isfinite(distance):
             return
-        eps = float(np.mean(recent))
+        eps = float(np.median(recent))
         measured = abs(distance) / eps
-        floor = COEFFICIENT if not self.calibrations else max(0.5 * COEFFICIENT, 0.5 * self.coefficient)
-        self.coefficient = max(measured, floor)
+        self.coefficient = max(measured, self.coefficient)
         self.calibrations.append((self.test.displacement() * 1e3, distance, eps, self.coefficient))
 
     # --- checkpoints and outputs -------------------------------------------------------------
@@ -155,13 +194,13 @@ class LoadingController:
         """What a checkpoint keeps."""
         return dict(rows=self.rows, coefficient=self.coefficient, calibrations=self.calibrations,
                     was_near=self.was_near, start_rate=self.start_rate, epsilon=self.epsilon,
-                    omega=self.omega, omega_at=self.omega_at)
+                    omega=self.omega, omega_at=self.omega_at, free_rate=self.free_rate)
 
     def restore(self, state):
         """Continue from a checkpoint's *state*."""
         self.rows = [tuple(r) for r in state["rows"]]
         self.calibrations = [tuple(c) for c in state["calibrations"]]
-        for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at"):
+        for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at", "free_rate"):
             setattr(self, key, state[key])
 
     def summary(self):

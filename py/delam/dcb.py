@@ -74,19 +74,19 @@ END_SECTION_HELD = "yXZ"
 LOAD_LINE_HELD = "yzXZ"
 DOF_LETTERS = "xyzXYZ"
 
-#: Named presets: ``paper`` is the paper's setup. ``fast`` keeps the paper's material, layers and
-#: interface on a shorter specimen (L = 100 mm, a0 = 30 mm, so that its arms' bending period is
-#: shorter) sliced to two rows of particles, opened at a rate with local damping and the tip-energy
-#: correction: a DCB against LEFM in minutes. ``accurate`` is the same, opened more slowly. Either
-#: with ``control=True`` lets the loading controller set the speed instead (delam.control; not yet
-#: the presets' default: doc/results.md). What each costs and how far each is from LEFM and from
-#: its quasi-static limit: doc/results.md.
+#: Named presets: ``paper`` is the paper's setup (a fixed rate). ``fast`` keeps the paper's
+#: material, layers and interface on a shorter specimen (L = 100 mm, a0 = 30 mm, so that its arms'
+#: bending period is shorter) sliced to two rows of particles, with local damping and the
+#: tip-energy correction, its load line's speed set by the loading controller (delam.control)
+#: toward a 5% distance from quasi-static: a DCB against LEFM in minutes. ``accurate`` is the same
+#: toward 2%. ``control=False`` with a ``rate`` gives a fixed rate. What each costs and how far
+#: each is from LEFM and from its quasi-static limit: doc/results.md.
 PRESETS = {
     "paper": {},
-    "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, rate=0.5, damping=0.2,
-                 dt_safety=0.9, tip_correction=True, tolerance=0.05),
+    "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, damping=0.2,
+                 dt_safety=0.9, tip_correction=True, control=True, tolerance=0.05),
 }
-PRESETS["accurate"] = dict(PRESETS["fast"], rate=0.3, tolerance=0.02)
+PRESETS["accurate"] = dict(PRESETS["fast"], tolerance=0.02)
 
 
 def params(preset="paper", **overrides):

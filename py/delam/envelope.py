@@ -40,7 +40,9 @@ def test_params(test, preset="fast", **overrides):
     if test == "MMB":
         return mmb.params(preset, **overrides), mmb.MMB
     if test == "DCB":
-        geometry = dict(length=base.length, a0=base.a0)
+        # a fixed rate like the MMB's and ENF's presets (one loading rule across the study): the
+        # DCB's former fast preset's
+        geometry = dict(length=base.length, a0=base.a0, control=False, rate=0.5)
         return dcb.params(preset, **{**shared, **geometry, **overrides}), dcb.DCB
     geometry = dict(half_span=base.half_span, a0=0.75 * base.half_span)
     return enf.params(preset, **{**shared, **geometry, **overrides}), enf.ENF
