@@ -45,9 +45,9 @@ import numpy as np
 from yade import O
 
 #: The load's distance from quasi-static per unit epsilon used until the run has measured its own
-#: (``LoadingController.calibrate``): above the ratios that the main job and the tests' small DCB
-#: measured at their peaks and after (3.7 to 7.7, doc/results.md).
-COEFFICIENT = 8.0
+#: (``LoadingController.calibrate``): about the ratio that the main job measures at its peak and
+#: after (its checks: 3.7 to 7.7, doc/results.md), and raised by the run where it finds more.
+COEFFICIENT = 5.0
 #: The crack front's failure index from which the controller aims at the tolerance: the load at
 #: about 55% of the front's breaking load (the index grows with the square of the load).
 NEAR = 0.3
