@@ -118,8 +118,10 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::go(shared_ptr<IGeom>& ig, shared_ptr<
 		        "ParallelBondRole '" << role.name
 		                             << "' has moments but the geometry is not ScGeom6D: moments ignored (use Ig2_Sphere_Sphere_ScGeom6D)");
 	if (role.breakable) {
-		const auto t = tractions(geom, phys, role, section);
-		if (role.fails(t)) { // Eq. 10
+		const auto t     = tractions(geom, phys, role, section);
+		const Real index = role.failureIndex(t);
+		noteIndex(role.id, index);
+		if (index >= 1) { // Eq. 10 (ParallelBondRole::fails)
 			breakBond(geom, phys, role.release(t), storedEnergy(phys, role, section), I);
 			// Particles pressed together go on as a crack-face contact from the next step.
 			return neverErase or geom.penetrationDepth > 0;
@@ -128,6 +130,36 @@ bool Law2_ScGeom_ParallelBondPhys_Brittle::go(shared_ptr<IGeom>& ig, shared_ptr<
 	if (scene->trackEnergy) scene->energy->add(storedEnergy(phys, role, section), "bondElastic", elasticIx, /*reset*/ true);
 	applyForces(geom, phys, I, geom6 != nullptr);
 	return true;
+}
+
+void Law2_ScGeom_ParallelBondPhys_Brittle::noteIndex(int roleId, Real index)
+{
+	const int tid = omp_get_thread_num();
+	if (roleId < 0 or roleId >= 16 or tid >= int(indexRecords.size())) return;
+	IndexRecord& r = indexRecords[tid];
+	if (r.iter != scene->iter) {
+		r.iter = scene->iter;
+		r.byId.fill(0);
+	}
+	r.byId[roleId] = math::max(r.byId[roleId], index);
+}
+
+boost::python::list Law2_ScGeom_ParallelBondPhys_Brittle::pyMaxFailureIndexByRoleId() const
+{
+	long last = -1; // the last step any thread computed a breakable bond in
+	for (const auto& r : indexRecords)
+		last = std::max(last, r.iter);
+	const Scene* s = Omega::instance().getScene().get();
+	if (s and last < s->iter - 1) last = -2; // none in the last step: nothing is near failure here
+	std::array<Real, 16> m {};
+	for (const auto& r : indexRecords)
+		if (r.iter == last)
+			for (size_t k = 0; k < m.size(); k++)
+				m[k] = math::max(m[k], r.byId[k]);
+	boost::python::list out;
+	for (Real v : m)
+		out.append(v);
+	return out;
 }
 
 } // namespace yade

@@ -5,6 +5,8 @@
 #include "ParallelBondPhys.hpp"
 #include <core/Dispatching.hpp>
 #include <pkg/dem/ScGeom.hpp>
+#include <array>
+#include <omp.h>
 
 namespace yade {
 
@@ -18,8 +20,17 @@ class Law2_ScGeom_ParallelBondPhys_Brittle : public LawFunctor {
 	void breakBond(const ScGeom& geom, ParallelBondPhys& phys, const Release& g, Real energy, const Interaction* I);
 	bool crackFaceContact(ScGeom& geom, ParallelBondPhys& phys);
 	void applyForces(const ScGeom& geom, const ParallelBondPhys& phys, const Interaction* I, bool moments);
+	// The largest failure index of each role id in the step, one record per thread (threads run go() concurrently): a record
+	// from an older step is stale and reset by its thread on first use.
+	struct IndexRecord {
+		long                 iter = -1;
+		std::array<Real, 16> byId {};
+	};
+	std::vector<IndexRecord> indexRecords;
+	void                     noteIndex(int roleId, Real index);
 
 public:
+	boost::python::list pyMaxFailureIndexByRoleId() const;
 	bool go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) override;
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ParallelBondPhys_Brittle,LawFunctor,
@@ -39,8 +50,10 @@ public:
 		((int,contactIx,-1,(Attr::hidden|Attr::noSave),"Index of ``contactElastic`` in :yref:`O.energy<Omega.energy>`."))
 		((int,frictionIx,-1,(Attr::hidden|Attr::noSave),"Index of ``contactFriction`` in :yref:`O.energy<Omega.energy>`."))
 		,
-		/* ctor */,
+		/* ctor */ indexRecords.resize(std::max(1, omp_get_max_threads()));,
 		/* py */
+		.add_property("maxFailureIndexByRoleId",&Law2_ScGeom_ParallelBondPhys_Brittle::pyMaxFailureIndexByRoleId,
+			"Largest failure index (left side of Eq. 10, or of the role's :yref:`criterion<ParallelBondRole.criterion>`) of the intact breakable bonds this functor computed in the last step, the bonds that broke in it included, for each role :yref:`id<ParallelBondRole.id>` 0-15 (index = id; 0 where it computed no such bond) [-]: how near its bonds are to failure, as :yref:`ParallelBondEngine.maxFailureIndexByRole` for the engine's.")
 	);
 	// clang-format on
 	FUNCTOR2D(ScGeom, ParallelBondPhys);

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from delam import control, dcb, runner
+from delam import control, dcb, els, mmb, quasistatic, runner
 
 SMALL = dict(layers=2, model_width=1.08e-3, length=0.03, a0=0.01, damping=0.2, target=1.5e-3, interval=100,
              control=True)
@@ -27,7 +27,6 @@ def test_controlled_run_meets_its_tolerance_and_measures_its_coefficient(tmp_pat
     checks after the peak have a median within the tolerance (a check that falls on a crack jump
     sees the arm's own relaxation, whatever the speed: doc/results.md), and the speed rose above
     the start rate before the crack front neared failure and fell after."""
-    from delam import quasistatic
     test, table, s, rows = _run(tmp_path, "c", tolerance=0.05, rate=0.1)
     assert s["controlled"] and s["quasi_static_checks"] >= 4
     checks = np.loadtxt(tmp_path / "c-quasistatic.csv", delimiter=",", skiprows=1, ndmin=2)[:, -1]
@@ -35,7 +34,7 @@ def test_controlled_run_meets_its_tolerance_and_measures_its_coefficient(tmp_pat
     static = quasistatic.crack_growth(dcb.DCB(test.p), breaks=60, until=test.p.target)
     peak = quasistatic.displacement_control(static)[1].max()
     assert s["peak_load"] == pytest.approx(peak, rel=0.05)
-    first = int(np.argmax(rows[:, 4] >= control.NEAR))  # the first control step near failure
+    first = int(np.argmax(rows[:, 8] > 0))  # the first control step near failure (column near)
     assert first > 0
     free, slow = rows[:first, 2], rows[first:, 2]
     assert free.max() > 0.1 * 1.5  # it sped up while nothing was near failure
@@ -59,7 +58,7 @@ def test_controller_is_stable_on_hard_cases(tmp_path, case):
     assert table[-1, 0] >= 1.5 - 1e-6 and test.broken_counts()[0] > 0
     updates = np.count_nonzero(np.diff(rows[:, 6]) != 0)  # new measurements of the frequency
     assert len(control.swings(rows[:, 2])) <= updates + s["calibrations"] + 2
-    before = np.arange(len(rows)) < np.argmax(rows[:, 4] >= control.NEAR)  # until the front first nears failure
+    before = rows[:, 8] == 0  # until the interface first nears failure
     free = before & (rows[:, 1] > 0.05 * test.d * 1e3)
     # the dynamic deflection r delta within 10% of the displacement delta / sqrt(F) at which the
     # front would fail: the failure index's dynamic overshoot below 21%
@@ -80,3 +79,40 @@ def test_controller_rejects_bad_settings():
             control.LoadingController(Stub(), **kw)
     with pytest.raises(ValueError, match="control"):
         dcb.DCB(dcb.params("fast", control=True, slow_from=1e-3, slow_rate=0.1))
+
+
+#: Short specimens of the other tests on their ``fast`` presets, 2 layers per arm in 2-row slices,
+#: each run to just past its peak. (The ENF is not among them: its short specimen peaks 7% above
+#: its quasi-static limit at the preset's speed, and within 1.1% only toward 1%, four minutes of
+#: run; doc/results.md.)
+OTHERS = {
+    "ELS": (lambda **kw: els.params("ELS", "fast", **kw), els.ELS,
+            dict(length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022, target=2.6e-3)),
+    "FRMM": (lambda **kw: els.params("FRMM", "fast", **kw), els.FRMM,
+             dict(length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.018, target=2.1e-3)),
+    "MMB": (lambda **kw: mmb.params("fast", **kw), mmb.MMB,
+            dict(half_span=0.04, overhang=0.002, a0=0.025, layers=2, model_width=2 * 0.78e-3, ratio=0.5,
+                 target=3.9e-3)),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", OTHERS)
+def test_every_test_is_controlled_toward_its_tolerance(tmp_path, name):
+    """The ELS, FRMM and MMB presets run under the same controller as the DCB, with no schedule of
+    their own; toward 4%, each short specimen's peak load is within 5% of its lattice's
+    quasi-static limit (sequential linear statics, a fresh scene). In mode II the softening bonds
+    ahead of the tip break long before the front's primary bonds, and their first break (not the
+    primary bonds' index) is what slows the run down in time; the primary bonds the law functor
+    computes (where the crack faces may touch) report their index too."""
+    make, cls, kw = OTHERS[name]
+    assert make().control and make().slow_from is None  # the preset
+    p = make(interval=100, tolerance=0.04, **kw)
+    test, table, s = runner.run_test(p, cls, prefix=str(tmp_path / name), quiet=True, checkpoint=0)
+    rows = np.loadtxt(tmp_path / f"{name}-control.csv", delimiter=",", skiprows=1, ndmin=2)
+    static = quasistatic.crack_growth(cls(test.p), breaks=400, until=p.target)
+    peak = quasistatic.displacement_control(static)[1].max()
+    assert s["peak_load"] == pytest.approx(peak, rel=0.05)
+    first = int(np.argmax(rows[:, 8] > 0))
+    assert 0 < first and rows[first, 7] == 0  # near failure before the first primary bond broke
+    assert rows[:first, 2].max() > 2 * rows[-1, 2]  # fast while nothing was near failure, slow after

@@ -51,7 +51,16 @@ def test_last_intact_state_lies_on_the_envelope(kw, fast):
 def _load(direction, u_lin, law, fast):
     """Load the pair to its break (bondpair.load_until_break), the bond in the law functor's
     interaction or in the engine; (last index, tractions)."""
-    return bondpair.load_until_break(1, direction, u_lin, _engine_state if fast else bondpair.intact_state)
+    return bondpair.load_until_break(1, direction, u_lin, _engine_state if fast else lambda: _law_state(law))
+
+
+def _law_state(law):
+    """bondpair.intact_state, and the law functor's own report of the index of the role's bonds."""
+    state = bondpair.intact_state()
+    if state is not None:
+        role_id = bondpair.bond(0, 1).phys.role.id
+        assert law.maxFailureIndexByRoleId[role_id] == pytest.approx(state[0], rel=1e-9)
+    return state
 
 
 def _engine_state():

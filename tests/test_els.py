@@ -22,7 +22,7 @@ def test_full_size_compliance_between_sbt_and_cbt(test, cls):
 
 @pytest.mark.slow
 def test_els_run_is_quasi_static_and_crack_faces_touch():
-    p = els.params("ELS", "fast", a0=0.022, target=0.8e-3, interval=100, **SHORT)
+    p = els.params("ELS", "fast", a0=0.022, target=0.8e-3, interval=100, rate=0.2, **SHORT)
     t = els.ELS(p)
     _, static_load, _ = quasistatic.opening(t)
     rec = runner.Recorder(t, interval=p.interval, quiet=True)

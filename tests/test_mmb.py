@@ -76,7 +76,7 @@ def test_the_statics_hold_the_lever_in_equilibrium_near_cbt():
 def test_dem_lever_follows_the_statics():
     """A short DEM run: the lever's rotation, integrated each step, finds the statics' stiffness
     within 2% and its moment balance within 2%; the run stays quasi-static."""
-    t = mmb.MMB(mmb.params("fast", ratio=0.5, **SHORT, target=0.4e-3))
+    t = mmb.MMB(mmb.params("fast", ratio=0.5, **SHORT, target=0.4e-3, rate=0.2))
     k_dem, k_static = run_against_statics(t)
     assert k_dem == pytest.approx(k_static, rel=0.02)
     t_h, t_s = t._lever_forces()
@@ -88,7 +88,7 @@ def test_slow_down_moves_the_lever_load_point_at_the_slow_rate():
     """``slow_from``/``slow_rate`` on the MMB: past slow_from the load point travels at slow_rate
     (its travel against time, within 1%), the lever's rotation leaving the travel as it is."""
     p = mmb.params("fast", ratio=0.5, **SHORT, rate=0.2, slow_from=0.04e-3, slow_rate=0.05, target=0.1e-3,
-                   interval=50)
+                   interval=50, control=False)
     t = mmb.MMB(p)
     rec = runner.Recorder(t, interval=p.interval, quiet=True)
     runner.run()

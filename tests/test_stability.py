@@ -120,7 +120,9 @@ def test_undamped_elastic_lattice_keeps_its_energy_for_a_million_steps():
 @pytest.mark.slow
 def test_one_and_two_threads_give_the_same_run(tmp_path):
     """The bonds are summed in fixed chunks in a fixed order: a DCB that cracks gives bit-identical
-    positions and the same breaks in the same order with 1 and with 2 OpenMP threads."""
+    positions and the same breaks in the same order with 1 and with 2 OpenMP threads; and numpy's
+    BLAS sums a long dot product alike on both (``delam`` keeps it on one thread: the statics that
+    steer a controlled run would otherwise differ in the last bit)."""
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "threads_run.py")
     out = {}
     for threads in (1, 2):
@@ -129,7 +131,7 @@ def test_one_and_two_threads_give_the_same_run(tmp_path):
         assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
         out[threads] = np.load(path)
     assert len(out[1]["iter"]) > 5
-    for key in ("pos", "iter", "ids"):
+    for key in ("pos", "iter", "ids", "dot"):
         assert np.array_equal(out[1][key], out[2][key]), key
 
 

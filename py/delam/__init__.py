@@ -13,7 +13,32 @@ list), ``runner`` (running and recording), ``quasistatic`` and ``statics`` (line
 ``report`` (against LEFM, summaries, plots), ``lefm`` and ``elastica`` (references), ``vtk``.
 """
 
-from delam.breaks import break_record, write_break_record  # noqa: F401
-from delam.engines import bond_loop, check_engines, fast_bonds, install  # noqa: F401
+import ctypes
+import ctypes.util
+
+
+def _serial_blas():
+    """Run the BLAS that numpy and scipy call on one thread. ``yade -j N`` sets OMP_NUM_THREADS,
+    which a threaded OpenBLAS also reads: its dot products then sum in an order that depends on N,
+    and the statics (``delam.quasistatic``), whose results steer a controlled run
+    (``delam.control``), would differ in the last bit between 1 and N threads. The statics are
+    sparse; BLAS threads gain them nothing. Returns whether a library took the setting."""
+    for name in ("openblas", "openblas64_"):
+        path = ctypes.util.find_library(name)
+        if not path:
+            continue
+        try:
+            lib = ctypes.CDLL(path)
+            getattr(lib, "openblas_set_num_threads" if name == "openblas" else "openblas_set_num_threads64_")(1)
+            return True
+        except (OSError, AttributeError):
+            continue
+    return False
+
+
+_serial_blas()
+
+from delam.breaks import break_record, write_break_record  # noqa: E402,F401
+from delam.engines import bond_loop, check_engines, fast_bonds, install  # noqa: E402,F401
 
 __all__ = ["break_record", "write_break_record", "bond_loop", "check_engines", "fast_bonds", "install"]

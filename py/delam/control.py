@@ -17,17 +17,22 @@ proportion to it.
 - omega is measured in the run: by one static solution of the lattice when the controller
   starts, then as the Rayleigh quotient of the run's own displacement field whenever *update*
   more primary bonds have broken and at every quasi-static check (the crack's growth lowers it);
-- epsilon is ``free`` while no bond of the crack front is near failure (the largest failure index,
-  left side of Eq. 10, of the test's ``front_roles`` below ``near``; from
-  ``ParallelBondEngine.maxFailureIndexByRole``): only the dynamics must be small when the front
-  nears failure; and ``tolerance / coefficient`` from then on, where *coefficient* is the ratio
+- epsilon is ``free`` while the interface is not near failure: no interface bond has broken yet
+  and the largest failure index (left side of Eq. 10) of the crack front's bonds (the test's
+  ``front_roles``, from ``ParallelBondEngine.maxFailureIndexByRole``) is below ``near``. Where
+  the softening bonds ahead of the tip break long before the front's primary bonds (mode II:
+  their first breaks come at about half the opening of the first primary break, in mode I at
+  about 0.6), their first break is what announces the crack; where the front fails first, its
+  index does. Only the dynamics must be small when the interface nears failure; the speed is
+  ``tolerance / coefficient`` from then on, where *coefficient* is the ratio
   of the load's distance from quasi-static to epsilon, ``COEFFICIENT`` or the largest the run
   itself has measured: by a quasi-static check at the first step near failure (before the peak)
   and at each of ``QuasiStaticCheck``'s later checks (``calibrate``);
-- before the front nears failure the speed is at least the one it will have there: ``free``
+- before the interface nears failure the speed is at least the one it will have there: ``free``
   omega delta_near, delta_near the displacement at which the intact lattice's statics put the
-  front's failure index at ``near`` (the speed of the static path is then constant, and the
-  start-up's vibration, v / omega, is within ``free`` of delta_near);
+  front's failure index at ``near`` or the first interface bond at 1, whichever comes first (the
+  speed of the static path is then constant, and the start-up's vibration, v / omega, is within
+  ``free`` of delta_near);
 - the speed moves toward its aim smoothly, with the time constant half a period of the loading
   mode (pi / omega), from the start rate (``DCBParams.rate``) on, so that a change of speed does
   not itself excite the specimen.
@@ -67,8 +72,8 @@ class LoadingController:
     ``rows`` records every control step (``COLUMNS``)."""
 
     COLUMNS = ("iter", "displacement", "rate", "ratio", "failure_index", "epsilon", "frequency",
-               "broken_primary")
-    UNITS = ("-", "mm", "m/s", "-", "-", "-", "rad/s", "-")
+               "broken_primary", "near")
+    UNITS = ("-", "mm", "m/s", "-", "-", "-", "rad/s", "-", "-")
 
     def __init__(self, test, tolerance, period=100, near=None, free=None, update=3):
         near = NEAR if near is None else near
@@ -85,7 +90,7 @@ class LoadingController:
         self.v_max = 1e-3 * test.d / O.dt
         self.rows, self.was_near, self.epsilon = [], False, free
         self.omega, self.omega_at, self.free_rate = self._start()
-        self.on_near = []  # called once, at the first control step near failure (the calibration check)
+        self.on_check = []  # a quasi-static check that calibrates (calibrate), run once the interface nears failure
         test.add_runner(self.control, period, "delamLoadingController")
 
     def _start(self):
@@ -98,13 +103,16 @@ class LoadingController:
         u, _, energy = quasistatic.opening(t)
         omega = quasistatic.rayleigh(u, energy)
         bonds, arr = statics.interface_bonds()
-        front = np.array([arr["roles"][k].name in t.front_roles for k in arr["role"]], bool) if bonds else []
-        index = statics.interface_response(arr, u)["failureIndex"][front] if np.any(front) else []
-        per_mm = float(np.max(index)) if len(index) else 0.0  # at a 1 mm load-point move
-        if per_mm <= 0:
+        if not bonds:
             return omega, 0, t.rate
-        near = math.sqrt(self.near / per_mm) * 1e-3  # m
-        return omega, 0, max(self.free * omega * near, t.rate)
+        front = np.array([arr["roles"][k].name in t.front_roles for k in arr["role"]], bool)
+        index = statics.interface_response(arr, u)["failureIndex"]  # at a 1 mm load-point move
+        # the failure index grows with the square of the displacement: the front reaches near, or
+        # the first interface bond breaks (index 1), at these displacements [mm]
+        at = [math.sqrt(self.near / index[front].max()) if np.any(front) and index[front].max() > 0 else math.inf,
+              math.sqrt(1 / index.max()) if index.max() > 0 else math.inf]
+        near = min(at) * 1e-3  # m
+        return omega, 0, max(self.free * omega * near, t.rate) if math.isfinite(near) else t.rate
 
     def _frequency(self):
         """omega now [rad/s]: before the load line has moved, the Rayleigh frequency of the static
@@ -135,14 +143,19 @@ class LoadingController:
         return math.sqrt(t.kinetic_energy() / strain) if strain > 0 else math.inf
 
     def failure_index(self):
-        """The largest failure index of the crack front's intact bonds in the last step [-] (inf if
-        the scene has no bond engine to report it: the controller is then near failure at once)."""
-        engine = self.test.engine
-        if engine is None:
-            return math.inf
-        by_role = engine.maxFailureIndexByRole
-        values = [by_role[k] for k, r in enumerate(engine.roles) if r.name in self.test.front_roles and k < len(by_role)]
-        return max(values) if values else engine.maxFailureIndex
+        """The largest failure index of the crack front's intact bonds in the last step [-], over the
+        bond engine's bonds (``ParallelBondEngine.maxFailureIndexByRole``) and the law functor's
+        (``Law2_ScGeom_ParallelBondPhys_Brittle.maxFailureIndexByRoleId``: the bonds where crack
+        faces may touch, which the tests with contact leave to the InteractionLoop)."""
+        from delam import packing
+        t, values = self.test, [0.0]
+        engine = t.engine
+        if engine is not None:
+            by_role = engine.maxFailureIndexByRole
+            values += [by_role[k] for k, r in enumerate(engine.roles) if r.name in t.front_roles and k < len(by_role)]
+        by_id = t.lam.law.maxFailureIndexByRoleId
+        values += [by_id[packing.ROLE_IDS[name]] for name in t.front_roles]
+        return max(values)
 
     def target(self):
         """The epsilon aimed at now: ``free`` before the front nears failure, ``tolerance /
@@ -154,11 +167,11 @@ class LoadingController:
     def control(self):
         """One control step (a PyRunner every *period* steps)."""
         t = self.test
-        index, broken = self.failure_index(), t.broken_counts()[0]
-        if not self.was_near and index >= self.near:
+        counts = t.broken_counts()
+        index, broken = self.failure_index(), counts[0]
+        if not self.was_near and (index >= self.near or sum(counts) > 0):
             self.was_near = True
-            for hook in self.on_near:
-                hook()
+            self._check()
         if broken >= self.omega_at + self.update:
             self.omega, self.omega_at = self._frequency(), broken
         delta = t.displacement()
@@ -170,7 +183,14 @@ class LoadingController:
         if new != t.rate:
             t._change_rate(new / t.rate)
         self.epsilon = t.rate / (self.omega * delta) if delta > 0 else math.inf
-        self.rows.append((O.iter, delta * 1e3, t.rate, self.ratio(), index, self.epsilon, self.omega, broken))
+        self.rows.append((O.iter, delta * 1e3, t.rate, self.ratio(), index, self.epsilon, self.omega, broken,
+                          float(self.was_near)))
+
+    def _check(self):
+        """Run the calibrating checks (``on_check``; ``delam.runner.attach`` puts the run's
+        ``QuasiStaticCheck.measure`` there)."""
+        for hook in self.on_check:
+            hook()
 
     def calibrate(self, check, window):
         """Learn from a quasi-static check (``delam.quasistatic.distance``'s dict *check*) made over
@@ -201,7 +221,7 @@ class LoadingController:
         self.rows = [tuple(r) for r in state["rows"]]
         self.calibrations = [tuple(c) for c in state["calibrations"]]
         for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at", "free_rate"):
-            setattr(self, key, state[key])
+            setattr(self, key, state.get(key, getattr(self, key)))
 
     def summary(self):
         """dict: ``controlled`` (True), ``rate_min``, ``rate_max`` [m/s] (the speeds it used),

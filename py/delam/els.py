@@ -10,8 +10,9 @@ broken bond or a new contact is a frictional crack-face contact (Coulomb frictio
 ``ParallelBondPhys``). The load-point displacement is that of the
 loaded particles, the load the force on them, scaled to the specimen's width.
 
-Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset). The ``fast`` presets open
-faster with local damping, the ELS more slowly once its crack is about to grow (``ELS_FAST``).
+Rates: the paper quotes 0.1 m/min for the ELS (``paper`` preset). The ``fast`` and ``accurate``
+presets let the loading controller set the load line's speed toward 5% and 2% from quasi-static
+(``delam.control``, as the DCB's), with local damping.
 Before the first break a run follows the lattice's linear statics times the elastica's geometric
 stiffening (``ELS.geometric_stiffening``); doc/results.md has the measured ratios.
 
@@ -58,16 +59,13 @@ class ELSParams(dcb.DCBParams):
 
 PRESETS = {
     "paper": dict(rate=0.1 / 60, damping=0.0),
-    "fast": dict(model_width=2 * 0.5083e-3, rate=0.2, damping=0.3, target=17e-3),
+    "fast": dict(model_width=2 * 0.5083e-3, rate=0.1, damping=0.3, target=17e-3, control=True, tolerance=0.05),
 }
+PRESETS["accurate"] = dict(PRESETS["fast"], tolerance=0.02)
 #: FRMM (section 6): ELS material, a0 = 45 mm, G_c = G_IC = G_IIC, bond strength 48 MPa, A = 1, B = 2.
 #: The tip-energy correction is on for FRMM, off for ELS (see the module docstring).
 FRMM_DEFAULTS = dict(a0=0.045, A=1.0, B=2.0, target=15e-3)
 FRMM_FAST = dict(tip_correction=True)
-#: The ELS's crack grows fast for its opening (a0/L near CBT's limit of stable growth), and each
-#: brittle break steps the load up for a while (inertia), the more the faster the load line: so
-#: the ``fast`` ELS moves at half the rate from just before initiation (doc/results.md).
-ELS_FAST = dict(slow_from=14e-3, slow_rate=0.1)
 
 
 def params(test="ELS", preset="fast", **overrides):
@@ -76,7 +74,7 @@ def params(test="ELS", preset="fast", **overrides):
         raise ValueError(f"preset must be one of {sorted(PRESETS)}, got {preset!r}")
     if test not in ("ELS", "FRMM"):
         raise ValueError(f"test must be 'ELS' or 'FRMM', got {test!r}")
-    fast = (FRMM_FAST if test == "FRMM" else ELS_FAST) if preset == "fast" else {}
+    fast = FRMM_FAST if test == "FRMM" and preset != "paper" else {}
     base = {**(FRMM_DEFAULTS if test == "FRMM" else {}), **PRESETS[preset], **fast}
     return replace(ELSParams(), **{**base, **overrides})
 

@@ -43,8 +43,9 @@ class ENFParams(els.ELSParams):
 
 PRESETS = {
     "paper": dict(rate=0.1 / 60, damping=0.0),
-    "fast": dict(model_width=2 * 0.5083e-3, rate=0.1, damping=0.3),
+    "fast": dict(model_width=2 * 0.5083e-3, rate=0.1, damping=0.3, control=True, tolerance=0.05),
 }
+PRESETS["accurate"] = dict(PRESETS["fast"], tolerance=0.02)
 
 
 def params(preset="fast", **overrides):

@@ -24,6 +24,12 @@ SHARED = ("thickness", "width", "layers", "E1", "E2", "G12", "density", "GIc", "
 TESTS = ("DCB", "MMB", "ENF")
 
 
+#: The study's load-line speeds [m/s]: fixed, the rates of the presets before the loading
+#: controller (doc/results.md's envelope was measured at these); ``control=True`` as a column
+#: lets the controller set them instead.
+FIXED_RATES = dict(DCB=0.5, MMB=0.2, ENF=0.1)
+
+
 def test_params(test, preset="fast", **overrides):
     """(parameters, scene class) of *test* (DCB, MMB or ENF) on the MMB's material and specimen
     section (``SHARED``), its *preset* and *overrides*. The DCB and ENF take the MMB's span: the
@@ -37,15 +43,14 @@ def test_params(test, preset="fast", **overrides):
     foreign = sorted(set(overrides) - own)
     if foreign:
         raise ValueError(f"column(s) {', '.join(foreign)} are not parameters of the {test}")
+    fixed = dict(control=False, rate=FIXED_RATES[test])
     if test == "MMB":
-        return mmb.params(preset, **overrides), mmb.MMB
+        return mmb.params(preset, **{**fixed, **overrides}), mmb.MMB
     if test == "DCB":
-        # a fixed rate like the MMB's and ENF's presets (one loading rule across the study): the
-        # DCB's former fast preset's
-        geometry = dict(length=base.length, a0=base.a0, control=False, rate=0.5)
-        return dcb.params(preset, **{**shared, **geometry, **overrides}), dcb.DCB
+        geometry = dict(length=base.length, a0=base.a0)
+        return dcb.params(preset, **{**shared, **geometry, **fixed, **overrides}), dcb.DCB
     geometry = dict(half_span=base.half_span, a0=0.75 * base.half_span)
-    return enf.params(preset, **{**shared, **geometry, **overrides}), enf.ENF
+    return enf.params(preset, **{**shared, **geometry, **fixed, **overrides}), enf.ENF
 
 
 def reduce(test, summary):

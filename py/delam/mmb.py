@@ -71,12 +71,15 @@ class MMBParams(enf.ENFParams):
     target: float = 8e-3
 
 
-#: ``fast``: a two-row slice scaled to the width, the lever's load point moved at 0.2 m/s with
-#: local damping and the tip-energy correction (as the DCB's and FRMM's ``fast``).
+#: ``fast``: a two-row slice scaled to the width, local damping and the tip-energy correction (as
+#: the DCB's and FRMM's ``fast``), the lever's load point moved by the loading controller toward 5%
+#: from quasi-static (``delam.control``); ``accurate`` toward 2%.
 PRESETS = {
     "paper": dict(rate=0.1 / 60, damping=0.0),
-    "fast": dict(model_width=2 * 0.52e-3, dt_safety=0.9, tip_correction=True),
+    "fast": dict(model_width=2 * 0.52e-3, dt_safety=0.9, tip_correction=True, rate=0.1, control=True,
+                 tolerance=0.05),
 }
+PRESETS["accurate"] = dict(PRESETS["fast"], tolerance=0.02)
 
 
 def params(preset="fast", **overrides):

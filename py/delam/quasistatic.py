@@ -54,12 +54,26 @@ def _solve_pressed(test, k, contacts, pressed):
     return u, kk @ u, pressed
 
 
-def opening(test, skip=()):
+def opening(test, skip=(), contacts=None):
     """Linear statics of *test* for a 1 mm load-point move, leaving out the bonds between the
-    particle pairs in *skip*: (displacements N x 6 [m, rad], load [N], strain energy [J])."""
+    particle pairs in *skip*, with the crack-face springs *contacts* (the pre-crack's,
+    ``test.static_contacts()``, if None): (displacements N x 6 [m, rad], load [N], strain energy
+    [J])."""
     k = statics.stiffness_matrix(skip)
-    u, f = solve(test, k, test.static_contacts())
+    u, f = solve(test, k, test.static_contacts() if contacts is None else contacts)
     return u.reshape(-1, 6), test.static_load(f), 0.5 * u @ f
+
+
+def run_contacts(test):
+    """The crack-face springs of *test* in its state now: the pre-crack's and those of the bonds
+    the run has broken so far (from its break record), as ``crack_growth`` adds them."""
+    from types import SimpleNamespace
+    from delam import breaks, packing
+    rec = breaks.break_record(test.lam.law)
+    names = {v: k for k, v in packing.ROLE_IDS.items()}
+    broken = [SimpleNamespace(id1=int(a), id2=int(b), role=SimpleNamespace(name=names.get(int(r), "")))
+              for (a, b), r in zip(rec["ids"], rec["role"])]
+    return list(test.static_contacts()) + (list(test.static_contacts(broken)) if broken else [])
 
 
 def crack_growth(test, breaks=100, until=None):
@@ -131,8 +145,9 @@ def displacement_control(rows):
 
 def distance(test, load):
     """How far a DEM run of *test* is from quasi-static at its current state: its *load* [N]
-    against the load that linear statics of the lattice with the bonds broken so far carry at the
-    same load-point displacement (the current positions give the bonds' directions): the inertia
+    against the load that linear statics of the lattice with the bonds broken so far (and the
+    crack-face springs of the pre-crack and of those bonds, ``run_contacts``) carry at the same
+    load-point displacement (the current positions give the bonds' directions): the inertia
     the run carries at its own crack state.
 
     The statics also give the largest failure index F of the intact interface bonds (Eq. 10, at
@@ -143,7 +158,7 @@ def distance(test, load):
     load / static - 1 [-]."""
     d = test.displacement() * 1e3
     bonds, arr = statics.interface_bonds()
-    u, per_mm, energy = opening(test)
+    u, per_mm, energy = opening(test, contacts=run_contacts(test))
     index = float(statics.interface_response(arr, u)["failureIndex"].max()) * d * d if bonds else 0.0
     static = per_mm * d
     return dict(displacement=d, load=load, static=static, failure_index=index,

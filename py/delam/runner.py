@@ -342,7 +342,7 @@ def attach(test, prefix, quiet=False, checkpoint=300.0):
         controller = LoadingController(test, p.tolerance)
     check = QuasiStaticCheck(test, rec, controller=controller)
     if controller is not None:
-        controller.on_near.append(lambda: check.measure(test.load()))
+        controller.on_check.append(lambda: check.measure(test.load()))
     return rec, check, controller, Checkpoint(test, rec, prefix, checkpoint, check, controller)
 
 
