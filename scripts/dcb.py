@@ -12,8 +12,9 @@ end section is held in y and against twist (the standard's hinges); the far end 
 
 PRESET selects a named set (delam.dcb.PRESETS): ``fast`` (default) keeps the paper's material,
 layers and interface on a shorter specimen (L = 100 mm, a0 = 30 mm) sliced to two particle rows
-(forces scaled to the 10 mm width), opened at 0.5 m/s with local damping 0.2 and the tip-energy
-correction (doc/tutorial.md); ``paper`` is the paper's full specimen at 0.1 m/s (the run's
+(forces scaled to the 10 mm width), its load line's speed set by the loading controller toward 5%
+from quasi-static (delam.control), with local damping 0.2 and the tip-energy correction
+(doc/tutorial.md); ``accurate`` is the same toward 2%; ``paper`` is the paper's full specimen at 0.1 m/s (the run's
 step count is printed at its start). Any DCBParams field can
 be a column of a yade-batch table (Python literals, SI units). Outputs, in the working
 directory: OUT.csv (the curve), OUT-breaks.csv (every bond break), OUT.png (load-opening

@@ -9,8 +9,9 @@ G_IIC = 856 J/m^2, interfacial strength 48 MPa (interface stiffness tau^2/(2 G_I
 A = 1, B = 8. Boundary conditions: the uncracked end clamped, the load line of both arms (a hinge)
 pushed down together, the crack faces in frictional contact.
 
-PRESET: ``fast`` (default: a two-row slice scaled to the width, 0.2 m/s to 14 mm and 0.1 m/s
-on, damping 0.3, to 17 mm) or ``paper`` (the full width at 0.1 m/min). Any ELSParams field can
+PRESET: ``fast`` (default: a two-row slice scaled to the width, the load line's speed set by the loading controller toward 5% from quasi-static
+(delam.control), damping 0.3, to 17 mm), ``accurate`` (the same toward 2%) or ``paper`` (the
+full width at 0.1 m/min). Any ELSParams field can
 be a column of a yade-batch table. Outputs: OUT.csv, OUT-breaks.csv, OUT.png and a summary line.
 """
 from delam import els
