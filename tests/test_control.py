@@ -50,7 +50,7 @@ def test_controller_is_stable_on_hard_cases(tmp_path, case):
     turns between rising and falling (after more than 10%) only where it measured something new:
     at most once per update of the frequency (every 3 primary breaks) and per quasi-static check
     it learnt from, and twice more; the run reaches its target with primary bonds broken; and
-    before the front nears failure, once the load line has moved a particle diameter's 1/20, the
+    before the interface nears failure, once the load line has moved a particle diameter's 1/20, the
     measured r = sqrt(K/U) keeps the dynamic deflection r delta within 10% of the displacement at
     which the front would fail, and where damped r stays within twice the controller's epsilon
     (K at most 4 times the kinetic energy of the static path's motion)."""

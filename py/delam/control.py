@@ -19,7 +19,9 @@ proportion to it.
   more primary bonds have broken and at every quasi-static check (the crack's growth lowers it);
 - epsilon is ``free`` while the interface is not near failure: no interface bond has broken yet
   and the largest failure index (left side of Eq. 10) of the crack front's bonds (the test's
-  ``front_roles``, from ``ParallelBondEngine.maxFailureIndexByRole``) is below ``near``. Where
+  ``front_roles``, from ``ParallelBondEngine.maxFailureIndexByRole`` and, for the bonds the
+  InteractionLoop computes, ``Law2_ScGeom_ParallelBondPhys_Brittle.maxFailureIndexByRoleId``)
+  is below ``near``. Where
   the softening bonds ahead of the tip break long before the front's primary bonds (mode II:
   their first breaks come at about half the opening of the first primary break, in mode I at
   about 0.6), their first break is what announces the crack; where the front fails first, its
@@ -158,7 +160,7 @@ class LoadingController:
         return max(values)
 
     def target(self):
-        """The epsilon aimed at now: ``free`` before the front nears failure, ``tolerance /
+        """The epsilon aimed at now: ``free`` before the interface nears failure, ``tolerance /
         coefficient`` from then on (never faster than ``free``)."""
         slow = self.tolerance / self.coefficient
         return min(slow, self.free) if self.was_near else max(slow, self.free)

@@ -331,8 +331,8 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
 def attach(test, prefix, quiet=False, checkpoint=300.0):
     """What a run of *test* records and does beside the physics, in this order: its ``Recorder``,
     the ``delam.control.LoadingController`` if its parameters ask for ``control``, the
-    ``QuasiStaticCheck`` (which calibrates the controller; its first calibration when the crack
-    front nears failure) and the ``Checkpoint`` (every *checkpoint* s, 0: none). Returns
+    ``QuasiStaticCheck`` (which calibrates the controller; its first calibration when the
+    interface nears failure) and the ``Checkpoint`` (every *checkpoint* s, 0: none). Returns
     (recorder, check, controller or None, checkpoint)."""
     p = test.p
     rec = Recorder(test, interval=p.interval, quiet=quiet)
