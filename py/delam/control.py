@@ -69,7 +69,8 @@ class LoadingController:
     [-]: the distance from quasi-static the run aims at (``DCBParams.tolerance``). The test must
     provide ``load()``, ``displacement()``, ``kinetic_energy()``, ``broken_counts()``, ``scale``,
     ``d`` (particle diameter [m]), ``rate`` (the load line's speed now [m/s]), ``_change_rate``,
-    ``engine``, ``lam.law`` (the law functor) and ``front_roles`` (names of the roles whose failure advances the crack).
+    ``engine``, ``lam.law`` (the law functor) and ``front_roles`` (names of the roles whose
+    failure advances the crack).
 
     ``rows`` records every control step (``COLUMNS``)."""
 
