@@ -82,9 +82,9 @@ def test_controller_rejects_bad_settings():
 
 
 #: Short specimens of the other tests on their ``fast`` presets, 2 layers per arm in 2-row slices,
-#: each run to just past its peak. (The ENF is not among them: its short specimen peaks 7% above
-#: its quasi-static limit at the preset's speed, and within 1.1% only toward 1%, four minutes of
-#: run; doc/results.md.)
+#: each run to just past its peak. (The ENF is not among them: its short specimen misses the
+#: preset's tolerance at its peak, and meets it only at a far smaller one, minutes of run;
+#: doc/results.md, "The other tests under the controller".)
 OTHERS = {
     "ELS": (lambda **kw: els.params("ELS", "fast", **kw), els.ELS,
             dict(length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022, target=2.6e-3)),

@@ -23,9 +23,8 @@ proportion to it.
   InteractionLoop computes, ``Law2_ScGeom_ParallelBondPhys_Brittle.maxFailureIndexByRoleId``)
   is below ``near``. Where
   the softening bonds ahead of the tip break long before the front's primary bonds (mode II:
-  their first breaks come at about half the opening of the first primary break, in mode I at
-  about 0.6), their first break is what announces the crack; where the front fails first, its
-  index does. Only the dynamics must be small when the interface nears failure; the speed is
+  doc/results.md), their first break is what announces the crack; where the front fails first,
+  its index does. Only the dynamics must be small when the interface nears failure; the speed is
   ``tolerance / coefficient`` from then on, where *coefficient* is the ratio
   of the load's distance from quasi-static to epsilon, ``COEFFICIENT`` or the largest the run
   itself has measured: by a quasi-static check at the first step near failure (before the peak)
@@ -93,7 +92,7 @@ class LoadingController:
         self.v_max = 1e-3 * test.d / O.dt
         self.rows, self.was_near, self.epsilon = [], False, free
         self.omega, self.omega_at, self.free_rate = self._start()
-        self.on_check = []  # a quasi-static check that calibrates (calibrate), run once the interface nears failure
+        self.on_check = []  # quasi-static checks that calibrate (calibrate), run once the interface nears failure
         test.add_runner(self.control, period, "delamLoadingController")
 
     def _start(self):
@@ -174,7 +173,8 @@ class LoadingController:
         index, broken = self.failure_index(), counts[0]
         if not self.was_near and (index >= self.near or sum(counts) > 0):
             self.was_near = True
-            self._check()
+            for hook in self.on_check:  # the calibrating check (delam.runner.attach: QuasiStaticCheck.measure)
+                hook()
         if broken >= self.omega_at + self.update:
             self.omega, self.omega_at = self._frequency(), broken
         delta = t.displacement()
@@ -188,12 +188,6 @@ class LoadingController:
         self.epsilon = t.rate / (self.omega * delta) if delta > 0 else math.inf
         self.rows.append((O.iter, delta * 1e3, t.rate, self.ratio(), index, self.epsilon, self.omega, broken,
                           float(self.was_near)))
-
-    def _check(self):
-        """Run the calibrating checks (``on_check``; ``delam.runner.attach`` puts the run's
-        ``QuasiStaticCheck.measure`` there)."""
-        for hook in self.on_check:
-            hook()
 
     def calibrate(self, check, window):
         """Learn from a quasi-static check (``delam.quasistatic.distance``'s dict *check*) made over

@@ -81,12 +81,15 @@ DOF_LETTERS = "xyzXYZ"
 #: toward a 5% distance from quasi-static: a DCB against LEFM in minutes. ``accurate`` is the same
 #: toward 2%. ``control=False`` with a ``rate`` gives a fixed rate. What each costs and how far
 #: each is from LEFM and from its quasi-static limit: doc/results.md.
+#: ``CONTROLLED`` and ``ACCURATE`` are what every test's ``fast`` and ``accurate`` presets add.
+CONTROLLED = dict(control=True, tolerance=0.05)
+ACCURATE = dict(tolerance=0.02)
 PRESETS = {
     "paper": {},
     "fast": dict(length=0.10, a0=0.03, target=7e-3, model_width=2 * 0.54e-3, damping=0.2,
-                 dt_safety=0.9, tip_correction=True, control=True, tolerance=0.05),
+                 dt_safety=0.9, tip_correction=True, **CONTROLLED),
 }
-PRESETS["accurate"] = dict(PRESETS["fast"], tolerance=0.02)
+PRESETS["accurate"] = dict(PRESETS["fast"], **ACCURATE)
 
 
 def params(preset="paper", **overrides):

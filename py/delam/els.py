@@ -59,9 +59,9 @@ class ELSParams(dcb.DCBParams):
 
 PRESETS = {
     "paper": dict(rate=0.1 / 60, damping=0.0),
-    "fast": dict(model_width=2 * 0.5083e-3, rate=0.1, damping=0.3, target=17e-3, control=True, tolerance=0.05),
+    "fast": dict(model_width=2 * 0.5083e-3, rate=0.1, damping=0.3, target=17e-3, **dcb.CONTROLLED),
 }
-PRESETS["accurate"] = dict(PRESETS["fast"], tolerance=0.02)
+PRESETS["accurate"] = dict(PRESETS["fast"], **dcb.ACCURATE)
 #: FRMM (section 6): ELS material, a0 = 45 mm, G_c = G_IC = G_IIC, bond strength 48 MPa, A = 1, B = 2.
 #: The tip-energy correction is on for FRMM, off for ELS (see the module docstring).
 FRMM_DEFAULTS = dict(a0=0.045, A=1.0, B=2.0, target=15e-3)

@@ -21,7 +21,7 @@ import numpy as np
 from yade import O
 from yade.wrapper import ParallelBondRole
 
-from delam import bondlaw, els, lefm, statics
+from delam import bondlaw, dcb, els, lefm, statics
 from delam.calibration import check_positive
 
 #: DOFs held at the supports (the roller; the pin also holds x) and the load line.
@@ -43,9 +43,9 @@ class ENFParams(els.ELSParams):
 
 PRESETS = {
     "paper": dict(rate=0.1 / 60, damping=0.0),
-    "fast": dict(model_width=2 * 0.5083e-3, rate=0.1, damping=0.3, control=True, tolerance=0.05),
+    "fast": dict(model_width=2 * 0.5083e-3, rate=0.1, damping=0.3, **dcb.CONTROLLED),
 }
-PRESETS["accurate"] = dict(PRESETS["fast"], tolerance=0.02)
+PRESETS["accurate"] = dict(PRESETS["fast"], **dcb.ACCURATE)
 
 
 def params(preset="fast", **overrides):

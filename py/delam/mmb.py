@@ -76,10 +76,9 @@ class MMBParams(enf.ENFParams):
 #: from quasi-static (``delam.control``); ``accurate`` toward 2%.
 PRESETS = {
     "paper": dict(rate=0.1 / 60, damping=0.0),
-    "fast": dict(model_width=2 * 0.52e-3, dt_safety=0.9, tip_correction=True, rate=0.1, control=True,
-                 tolerance=0.05),
+    "fast": dict(model_width=2 * 0.52e-3, dt_safety=0.9, tip_correction=True, rate=0.1, **dcb.CONTROLLED),
 }
-PRESETS["accurate"] = dict(PRESETS["fast"], tolerance=0.02)
+PRESETS["accurate"] = dict(PRESETS["fast"], **dcb.ACCURATE)
 
 
 def params(preset="fast", **overrides):
