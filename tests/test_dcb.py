@@ -81,16 +81,20 @@ def test_a_run_is_compared_with_its_quasi_static_limit_by_interpolation():
     assert s["static_propagation_rms"] == pytest.approx(0.03, rel=1e-9)
 
 
-@pytest.mark.parametrize("layers,tol", [(2, 0.12), (4, 0.05)])
-def test_tip_correction_brings_initiation_to_lefm(layers, tol):
-    """With the interface energies scaled by the lattice's tip energy share, the first bond of the
-    static lattice fails at the CBT load: the overshoot of test 1 is the energy the brittle tip
-    bond does not hold. Two layers, whose lattice is more compliant than CBT, come less close
-    than four."""
+@pytest.mark.parametrize("layers", [2, 4])
+def test_tip_correction_puts_the_propagation_on_lefm(layers):
+    """With every interface bond given eta G_c (``quasistatic.tip_energy_share``: Griffith's balance
+    by the lattice's own compliance, nothing from LEFM), the static lattice's propagation branch
+    is CBT's within 1.5% RMS at 2 and 4 layers: the arms bend as beams do and the critical states
+    release G_c. Uncorrected, the first break of test 1 is 38% and 16% over CBT; corrected it
+    comes below CBT by less than 6%, the interface's compliance lengthening the arms' root."""
     d = 1.62e-3 / layers
     t = dcb.DCB(dcb.params("paper", layers=layers, model_width=2 * d, tip_correction=True, **SHORT))
     assert 0.4 < t.eta < 0.9
-    assert quasistatic.first_break_load(t) / t.theory["CBT"].peak[0] == pytest.approx(1.0, abs=tol)
+    rows = quasistatic.crack_growth(t, breaks=3000, until=2.5 * t.theory["CBT"].peak[1])
+    s = report.static_summary(t, rows)
+    assert s["propagation_rms"] < 0.015
+    assert -0.06 < s["first_primary_error"] < 0
 
 
 def test_load_line_hinge_holds_the_slice_against_twist():

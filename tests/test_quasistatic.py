@@ -16,13 +16,13 @@ from delam import dcb, els, enf, quasistatic, report, statics
 def test_dcb_quasi_static_growth_follows_cbt():
     """The fast DCB lattice (3 layers, seven-bond, tip correction): the peak load is CBT's within
     the lattice's converged error (doc/results.md), and the propagation branch follows CBT's
-    within 10%."""
+    within 2% RMS (the tip correction's balance is by the lattice's compliance, not by CBT)."""
     t = dcb.DCB(dcb.params("fast"))
     rows = quasistatic.crack_growth(t, breaks=400, until=5e-3)
     s = report.static_summary(t, rows)
     assert s["peak_load_error"] == pytest.approx(0, abs=0.06)
     assert s["first_primary_error"] == pytest.approx(0, abs=0.10)
-    assert s["propagation_rms"] < 0.10
+    assert s["propagation_rms"] < 0.02
     # the crack advances: primary bonds keep breaking further from the load line
     x = rows[rows[:, 3] == 1, 2]
     assert x.max() > t.p.a0 * 1e3 + 5
@@ -69,10 +69,11 @@ def _short_enf(layers, **kw):
 @pytest.mark.parametrize("make,layers", [(_short_dcb, (3, 4)), (_short_enf, (2, 3))], ids=["DCB", "ENF"])
 def test_tip_correction_takes_out_the_bond_spacing(make, layers):
     """The tip-energy share (``quasistatic.tip_energy_share``, one rule for every mode) is what the
-    bond spacing takes from a cell advance: with it the first primary break of the quasi-static
-    lattice comes at the same load, within 1%, at two spacings, in mode I (DCB) and in mode II
-    (ENF, whose softening bonds ahead of the tip break long before the first primary bond). The
-    same lattices uncorrected move by several per cent in mode I (asserted for the DCB)."""
+    bond spacing takes from the lattice's critical states: with it the first primary break of the
+    quasi-static lattice comes at the same load, within 1%, at two spacings, in mode I (DCB) and in
+    mode II (ENF, whose softening bonds ahead of the tip break long before the first primary bond),
+    though the share is measured on the crack's growth after that break. The same lattices
+    uncorrected move by several per cent in mode I (asserted for the DCB)."""
     fine, coarse = (_first_primary_error(make(n)) for n in layers)
     assert fine == pytest.approx(coarse, abs=0.01)
     if make is _short_dcb:

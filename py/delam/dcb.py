@@ -195,8 +195,8 @@ class DCB:
         self.lam.law.recordBreaks = True
         self.eta = 1.0
         if p.tip_correction:
-            # A brittle bond keeps only the share eta of the energy its break releases (the rest is the
-            # lattice's snap, tip_energy_share): with eta G_c a cell advance releases G_c per unit area.
+            # A brittle bond at a spacing that does not resolve the tip releases more than it held (the
+            # lattice's snap): with eta G_c its critical states meet G = G_c by its own compliance.
             self.eta = quasistatic.tip_energy_share(self)
             for name, role in self.lam.roles.items():
                 if name.startswith(("primary", "softening")):

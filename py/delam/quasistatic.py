@@ -10,8 +10,8 @@ load-point move, ``static_load(f)`` the load [N] from the nodal forces. On that:
   ``static_contacts``, frictionless): the limit a DEM run of the same lattice approaches as its
   rate goes to zero;
 - ``solve``: one such static solution, the pressed crack faces found by an active set;
-- ``tip_energy_share``: the share of the released energy that the crack-tip cell's own bonds held
-  (the tip-energy correction of ``DCBParams.tip_correction``);
+- ``tip_energy_share``: the share of G_c that gives the lattice's critical states Griffith's balance
+  by its own compliance (the tip-energy correction of ``DCBParams.tip_correction``);
 - ``displacement_control``: the curve that the critical states give under displacement control;
 - ``loading_frequency``: the Rayleigh frequency of the static loading mode (``delam.control``).
 """
@@ -21,7 +21,7 @@ import math
 import numpy as np
 from yade import O
 
-from delam import statics
+from delam import lefm, statics
 
 
 def solve(test, k, contacts=()):
@@ -136,33 +136,55 @@ def first_break_load(test):
     return float(crack_growth(test, breaks=1, until=math.inf)[0, 1])
 
 
-def tip_energy_share(test):
-    """Share eta of the energy that the crack's first cell advance releases which the cell's own
-    bonds held.
+def tip_energy_share(test, cells=2, skip=1):
+    """Share eta of G_c that every interface bond is given so that the lattice's critical states
+    meet Griffith's balance by the lattice's own compliance, G = P^2/2 dC/dA = G_c.
 
-    The lattice's quasi-static break sequence (``break_sequence``, eta = 1) runs until the first
-    primary bond fails, under the test's own loading. Its cell is that bond's lower particle with
-    its softening bonds: at its critical state each of the cell's bonds broken so far held E_i,
-    and removing it lowered the lattice's strain energy at that displacement by dU_i. A brittle
-    bond keeps only its own E_i for the fracture; the rest of dU_i is the lattice's snap. So
-    eta = sum E_i / sum dU_i (1 for a continuum; less where the bond spacing does not resolve the
-    crack tip). With every interface bond given eta G_c, a cell advance releases G_c per unit area
-    (Griffith's balance on the lattice), in any mode: under sliding the softening bonds ahead of
-    the tip break long before the primary bond, and the sequence counts them where they break."""
-    bonds, arr = statics.interface_bonds()
-    z = np.array([b.state.pos[2] for b in O.bodies])
-    owner = np.where(z[arr["id1"]] < z[arr["id2"]], arr["id1"], arr["id2"])  # each bond's lower particle
-    held, released, last = {}, {}, None
+    The quasi-static break sequence (``break_sequence``, eta = 1) runs under the test's own loading
+    while the crack advances *skip* + *cells* cells (a cell: the primary bonds in a length d along
+    x) from its first primary break. Each primary break k is a critical state: load P_k,
+    compliance C_k = delta_k / P_k, and the crack area grows by one primary bond's share of the
+    interface, dA (``crack_area_per_primary``). With G the same at the critical states of the last
+    *cells* cells, dC/dA = 2 G / P^2 integrates (trapezoids) to C_m - C_s = 2 G dA sum (1/P_k^2 +
+    1/P_k+1^2) / 2: G with no model of C(a), in any test. The first *skip* cells are left out: the
+    crack leaves the pre-crack's tip before its process zone has formed (under sliding, G at the
+    first cell's breaks is a few per cent below its value after). G_c is the criterion's at the
+    mode ratio G_II / G of those primary bonds' release rates (``lefm.critical_energy``). Every
+    index is of degree 1 in the release rates, so eta G_c on every bond scales G by eta:
+    eta = G_c / G. A spacing that does not resolve the tip lets a brittle bond release more than
+    it held (the lattice's snap): eta < 1, tending to 1 as the lattice is refined. Raises
+    ValueError if the crack does not advance that far."""
+    _, arr = statics.interface_bonds()
+    primary = arr["primary"]
+    area = crack_area_per_primary(test, arr)
+    per_cell = test.d * test.p.width / area  # primary bonds in a length d of the interface
+    first, last = int(round(skip * per_cell)), int(round((skip + cells) * per_cell))
+    load, compliance, GI, GII = [], [], 0.0, 0.0
     for b in break_sequence(test):
-        if last is not None:
-            j, s2 = last["bond"], last["scale"] ** 2
-            held[j] = last["response"]["storedEnergy"][j] * s2
-            released[j] = (last["energy"] - b["energy"]) * s2
-            if arr["primary"][j]:
-                cell = [i for i in held if owner[i] == owner[j]]
-                return float(sum(held[i] for i in cell) / sum(released[i] for i in cell))
-        last = b
-    raise ValueError(f"{test.name}: no primary interface bond fails, so the tip energy share is undefined")
+        j = b["bond"]
+        if primary[j]:
+            load.append(b["load"])
+            compliance.append(b["scale"] * 1e-3 / b["load"])
+            if len(load) > first:
+                s2 = b["scale"] ** 2
+                GI, GII = GI + b["response"]["GI"][j] * s2, GII + b["response"]["GII"][j] * s2
+            if len(load) > last:
+                break
+    if len(load) <= last:
+        raise ValueError(f"{test.name}: the crack of the quasi-static lattice stops after {len(load)} primary "
+                         f"breaks, before the {last + 1} the tip energy share is measured over")
+    inv = 1 / np.array(load[first:]) ** 2
+    G = (compliance[-1] - compliance[first]) / (2 * area * np.sum(0.5 * (inv[1:] + inv[:-1])))
+    return lefm.critical_energy(test.criterion(), GII / (GI + GII)) / G
+
+
+def crack_area_per_primary(test, arr):
+    """Crack area [m^2], for the specimen's width, that the break of one primary bond of *arr*
+    (``statics.interface_bonds``) adds: the width times the bonded length (the primary bonds'
+    extent along x, one spacing beyond the last) over the number of primary bonds."""
+    x = np.unique(np.round(arr["cp"][arr["primary"], 0], 9))
+    span = x[-1] - x[0] + (np.median(np.diff(x)) if len(x) > 1 else test.d)
+    return test.p.width * span / np.count_nonzero(arr["primary"])
 
 
 def displacement_control(rows):
