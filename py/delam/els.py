@@ -17,8 +17,8 @@ Before the first break a run follows the lattice's linear statics times the elas
 stiffening (``ELS.geometric_stiffening``); doc/results.md has the measured ratios.
 
 The tip-energy correction (``tip_correction``, on in ``fast`` and ``accurate``) is the DCB's,
-``delam.quasistatic.tip_energy_share``: under sliding the softening bonds ahead of the tip break
-long before the first primary bond, and the share counts them where they break.
+``delam.quasistatic.tip_energy_share``: Griffith's balance of the lattice's critical states by its
+own compliance, at the mode ratio of its broken primary bonds.
 """
 import math
 from dataclasses import dataclass, replace

@@ -87,7 +87,7 @@ def summary(test, table, wall, steps):
     return dict(s, stiffness=stiff, stiffness_error=stiff / (test.theory["CBT"].initial_stiffness / 1e3) - 1,
                 kinetic_ratio=kinetic_ratio(test, table), wall=wall, steps=steps,
                 particles=test.lam.n_particles, bonds=test.lam.n_bonds, name=test.name,
-                tolerance=getattr(test.p, "tolerance", None))
+                tolerance=getattr(test.p, "tolerance", None), tip_share=getattr(test, "eta", 1.0))
 
 
 def _rms_text(rms):
@@ -103,7 +103,14 @@ def summary_line(s):
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
             f"propagation RMS {rms}, wall {s['wall']:.0f} s, {s['steps']} steps, "
-            f"{s['particles']} particles, {s['bonds']} bonds" + control_text(s) + quasi_static_text(s))
+            f"{s['particles']} particles, {s['bonds']} bonds" + tip_text(s.get("tip_share", 1.0))
+            + control_text(s) + quasi_static_text(s))
+
+
+def tip_text(eta):
+    """The tip-energy correction's part of a summary line: the share eta of G_c the interface
+    bonds were given (``quasistatic.tip_energy_share``); empty without the correction."""
+    return f", interface energies x {eta:.4f} (tip correction)" if eta != 1.0 else ""
 
 
 def control_text(s):
@@ -195,7 +202,7 @@ def static_summary_line(test, s, wall):
             f"propagation RMS {_rms_text(s['propagation_rms'])}, G_I/G_II of the broken bonds "
             f"{s['mode_mixity']:.2f} (G_II/G of the primary bonds {s['primary_ratio']:.3f}), "
             f"{s['breaks']} breaks, wall {wall:.0f} s, "
-            f"{test.lam.n_particles} particles, {test.lam.n_bonds} bonds")
+            f"{test.lam.n_particles} particles, {test.lam.n_bonds} bonds" + tip_text(test.eta))
 
 
 def write_static_csv(rows, path):
