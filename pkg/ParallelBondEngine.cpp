@@ -38,9 +38,14 @@ void ParallelBondEngine::gather(size_t nBodies)
 				__builtin_prefetch(next + 64 * line);
 		}
 		const auto& b = bodies[id];
-		if (not b) continue;
+		Particle&   p = particles[id];
+		p.here        = bool(b);
+		if (not b) {
+			p.own = false;
+			continue;
+		}
+		p.own          = b->subdomain == scene->subdomain;
 		const State& s = *b->state;
-		Particle&    p = particles[id];
 		p.pos          = s.pos;
 		p.vel          = s.vel;
 		p.angVel       = s.angVel;
@@ -75,7 +80,24 @@ void ParallelBondEngine::layout(size_t nBodies)
 	const size_t n = id1.size();
 	// dropped bonds not yet compacted (after a load from file too, so that compaction comes at the same step)
 	removed = std::count_if(bonded.begin(), bonded.end(), [](int s) { return s < 0; });
-	chunks.assign(std::min<size_t>(nChunks, std::max<size_t>(n, 1)), Chunk {});
+	chunks.assign(nChunks, Chunk {});
+	// Chunks by ranges of the first particle (adopt sorts the bonds by it): a bond then stays in its chunk whatever other bonds
+	// are dropped or computed by another process, and each particle's force is summed in the same grouping in a serial scene,
+	// after a compaction and under yade.mpy.
+	const bool byParticle = std::is_sorted(id1.begin(), id1.end());
+	if (chunkSpan <= 0)
+		for (size_t b = 0; b < n; b++) // a scene saved before chunkSpan existed
+			chunkSpan = std::max(chunkSpan, std::max(id1[b], id2[b]) + 1);
+	for (size_t c = 0; c < chunks.size(); c++) {
+		if (byParticle) {
+			const auto edge = [&](size_t k) { return int(k * size_t(chunkSpan) / chunks.size()); };
+			chunks[c].begin = size_t(std::lower_bound(id1.begin(), id1.end(), edge(c)) - id1.begin());
+			chunks[c].end   = c + 1 < chunks.size() ? size_t(std::lower_bound(id1.begin(), id1.end(), edge(c + 1)) - id1.begin()) : n;
+		} else {
+			chunks[c].begin = c * n / chunks.size();
+			chunks[c].end   = (c + 1) * n / chunks.size();
+		}
+	}
 	local1.resize(n);
 	local2.resize(n);
 	std::vector<long>                   stamp(nBodies, -1);
@@ -84,8 +106,6 @@ void ParallelBondEngine::layout(size_t nBodies)
 	size_t                              offset = 0;
 	for (size_t c = 0; c < chunks.size(); c++) {
 		Chunk& ch = chunks[c];
-		ch.begin  = c * n / chunks.size();
-		ch.end    = (c + 1) * n / chunks.size();
 		ch.offset = offset;
 		int count = 0;
 		for (size_t b = ch.begin; b < ch.end; b++) {
@@ -127,6 +147,14 @@ void ParallelBondEngine::layout(size_t nBodies)
 	chunkTorque.assign(offset, Vector3r::Zero());
 	layoutBodies = nBodies;
 	layoutBonds  = n;
+}
+
+// Whether this process computes bond b: both particles are in its scene and it integrates one of them. Serial: every bond;
+// under yade.mpy a subdomain's own bonds and those to the copies of its neighbours' particles.
+YADE_BOND_INLINE bool ParallelBondEngine::computed(size_t b) const
+{
+	const Particle &p1 = particles[id1[b]], &p2 = particles[id2[b]];
+	return p1.here and p2.here and (p1.own or p2.own);
 }
 
 // Normal, penetration and shear increment as Ig2_Sphere_Sphere_ScGeom (avoidGranularRatcheting=False). The contact
@@ -216,7 +244,7 @@ YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, En
 
 void ParallelBondEngine::breakBond(size_t b, const Kinematics& k, const ParallelBondRole::Release& g, Real energy)
 {
-	if (recordBreaks) {
+	if (recordBreaks and particles[id1[b]].own) {
 #pragma omp critical(ParallelBondBreakRecord)
 		breaks->add(
 		        scene->iter,
@@ -337,6 +365,7 @@ void ParallelBondEngine::action()
 	const Chunk& ch = chunks[c];
 	Accumulator  acc { &chunkForce[ch.offset], &chunkTorque[ch.offset] };
 	long         gone = 0;
+	Energies     elsewhere; // the terms another process counts
 	// The kinematics of a block of bonds first, then their forces: the square root and division of each bond's normal
 	// are independent across the block and overlap, instead of each bond's force waiting for its own.
 	constexpr size_t block = 32;
@@ -347,10 +376,13 @@ void ParallelBondEngine::action()
 			k[i] = kinematics(first + i, dt);
 		for (size_t i = 0; i < n; i++) {
 			const size_t b = first + i;
-			if (bonded[b] < 0) continue;
-			if (bonded[b]) bond(b, k[i], e, acc);
+			if (bonded[b] < 0 or not computed(b)) continue;
+			// a bond across two subdomains is computed on both, with the same arithmetic: its energies and its break count
+			// on the process of its first particle only
+			Energies& counted = particles[id1[b]].own ? e : elsewhere;
+			if (bonded[b]) bond(b, k[i], counted, acc);
 			else
-				crackFace(b, k[i], e, acc);
+				crackFace(b, k[i], counted, acc);
 			normal[b] = k[i].normal;
 			gone += (bonded[b] < 0);
 		}
@@ -493,8 +525,10 @@ long ParallelBondEngine::adopt(bool all)
 		rotation0.push_back(q1.conjugate() * q2);
 		contact.push_back(Vector3r(phys.contactKn, phys.contactKs, phys.tangensOfFrictionAngle));
 	}
-	for (const auto& t : taken)
+	for (const auto& t : taken) {
+		chunkSpan = std::max(chunkSpan, std::max(t.I->getId1(), t.I->getId2()) + 1);
 		scene->interactions->erase(t.I->getId1(), t.I->getId2(), t.I->linIx);
+	}
 	criticalDt = criticalTimeStep();
 	return long(taken.size());
 }

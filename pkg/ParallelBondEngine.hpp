@@ -12,9 +12,12 @@ namespace yade {
 
 class ParallelBondEngine : public GlobalEngine {
 	// Particle state gathered once per step, so that the bond loop reads contiguous memory.
+	// here: the particle is in this scene; own: this process integrates it (its subdomain, under yade.mpy; every particle in a
+	// serial scene).
 	struct Particle {
 		Vector3r    pos, vel, angVel;
 		Quaternionr ori;
+		bool        here = false, own = false;
 	};
 	// Contact kinematics of one bond, as ScGeom computes them; arm1, arm2: distances from the centres to the contact point.
 	struct Kinematics {
@@ -68,6 +71,7 @@ class ParallelBondEngine : public GlobalEngine {
 	Real       criticalTimeStep() const;
 	void       limitTimeStep();
 	Kinematics kinematics(size_t b, Real dt) const;
+	bool       computed(size_t b) const;
 	void       bond(size_t b, const Kinematics& k, Energies& e, Accumulator& acc);
 	void       crackFace(size_t b, const Kinematics& k, Energies& e, Accumulator& acc);
 	Vector3r   relativeRotation(size_t b, const Vector3r& normal, Real& twist) const;
@@ -91,7 +95,8 @@ public:
 		"Put it after :yref:`ForceResetter` and call :yref:`adopt<ParallelBondEngine.adopt>` once the bonds exist (e.g. made by ``LatticeBuilder``): the intact bonds move from :yref:`O.interactions<Omega.interactions>` into the engine. "
 		"Bonds between particles a collider could bring into contact (both :yref:`bounded<Body.bounded>` and allowed by the first collider's :yref:`groupMask<Body.groupMask>` rules, :yref:`avoidSelfInteractionMask<Collider.avoidSelfInteractionMask>` included) stay in the interaction container unless ``all=True``, so that a collider in the scene does not create a second interaction beside a bond. "
 		"Particle orientations are read only where a role has :yref:`moments<ParallelBondRole.moments>`. "
-		"The bonds are summed in a fixed number of chunks in a fixed order, so that a run gives the same result with any number of OpenMP threads; :yref:`O.dt<Omega.dt>` above the bonds' stable step is reduced, with a warning (:yref:`limitDt<ParallelBondEngine.limitDt>`). A broken bond is a frictional contact while its particles touch and is dropped afterwards; periodic scenes are not supported.",
+		"The bonds are summed in a fixed number of chunks in a fixed order, so that a run gives the same result with any number of OpenMP threads; :yref:`O.dt<Omega.dt>` above the bonds' stable step is reduced, with a warning (:yref:`limitDt<ParallelBondEngine.limitDt>`). A broken bond is a frictional contact while its particles touch and is dropped afterwards; periodic scenes are not supported.\n\n"
+		"Under :ref:`yade.mpy<mpy>` each process computes the bonds of which it holds both particles and integrates one (the body's :yref:`subdomain<Body.subdomain>` equal to the scene's): a bond between two subdomains is computed on both, with the same arithmetic, and its energies and its break are counted on the process of its first particle only (``delam.mpi`` reduces them).",
 		((bool,recordBreaks,false,,"Record every break in :yref:`breaks<ParallelBondEngine.breaks>`; nothing is recorded otherwise."))
 		((shared_ptr<ParallelBondBreakRecord>,breaks,new ParallelBondBreakRecord,,"The break record (may be shared with the law functor)."))
 		((std::vector<shared_ptr<ParallelBondRole>>,roleTable,,Attr::hidden,"Roles of the held bonds (``roles`` in Python)."))
@@ -110,6 +115,7 @@ public:
 		((Real,criticalDt,0,(Attr::readonly|Attr::noSave),"Time step below which the held bonds are guaranteed stable, $\\min\\sqrt{2m/k}$ over the particles' translations and rotations (Gershgorin's bound) [s]; updated when the bonds, the roles' stiffnesses or :yref:`O.dt<Omega.dt>` change."))
 		((Real,maxFailureIndex,0,(Attr::readonly|Attr::noSave),"Largest failure index (left side of Eq. 10, or of the role's :yref:`criterion<ParallelBondRole.criterion>`) over the breakable bonds in the last step, the bonds that broke in it included [-]: how near the interface is to its next break, at no extra cost."))
 		((std::vector<Real>,maxFailureIndexByRole,,(Attr::readonly|Attr::noSave),"``maxFailureIndex`` of each role in :yref:`roles<ParallelBondEngine.roles>` (0 for a role that cannot break or has no intact bond; NaN from the 17th role on) [-]: how near a given kind of bond (say the crack front's primary bonds) is to failure."))
+		((int,chunkSpan,0,Attr::hidden,"One more than the largest particle id of the adopted bonds: the chunks of the bond loop are ranges of it [-]."))
 		((long,dtLimited,0,Attr::readonly,"How many times :yref:`O.dt<Omega.dt>` was reduced to :yref:`criticalDt<ParallelBondEngine.criticalDt>` [-]."))
 		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
 		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))

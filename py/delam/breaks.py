@@ -42,7 +42,11 @@ def break_record(law):
 
 def write_break_record(law, path):
     """Write the break record of *law* to *path* as CSV with a header naming units."""
-    rec = break_record(law)
+    return write_record(break_record(law), path)
+
+
+def write_record(rec, path):
+    """Write a break record (``break_record``'s dict) to *path* as CSV with a header naming units."""
     header = ["iter", "time[s]", "x[m]", "y[m]", "z[m]", "nx", "ny", "nz", "id1", "id2",
               "role", "GI[J/m^2]", "GII[J/m^2]", "energy[J]"]
     table = np.column_stack([rec["iter"], rec["time"], rec["pos"], rec["normal"], rec["ids"],

@@ -1,0 +1,209 @@
+"""A test's DEM run under ``yade.mpy`` (MPI subdomains), its outputs written once by the master.
+
+    scripts/yade-env mpirun -np 3 yade -n -x scripts/dcb_mpi.py    # the master and two workers
+    scripts/yade-env yade -n -x scripts/dcb_mpi.py                 # the same run in one process
+
+Every process runs the same script and builds the same scene; ``run`` gives each particle a
+subdomain (``decompose``: slabs of equal particle count along x, the specimen's length, so that
+a boundary between two subdomains cuts the arms and the interface once, across their thickness,
+at the fewest bonds) and ``yade.mpy`` sends the master's scene to the workers. Each worker
+integrates its own particles (NewtonIntegrator skips the others) and holds copies of its
+neighbours' particles within one bond of its slab (the collider's bounds, widened by
+``verletDist``), whose states mpy sends after every step. The ``ParallelBondEngine`` computes
+each bond of which the process holds both particles and integrates one: a bond across two slabs
+is computed on both sides from the same states in the same order (its chunk is fixed by its
+first particle), so both sides apply the same forces and decide its break alike; its energies
+and its break count on the process of its first particle. The master holds no particle: every
+*interval* steps the processes sum their shares of the load, the opening, the broken bonds and
+the kinetic energy (``Sampler``), and at the end the master gathers the break record and writes
+PREFIX.csv, PREFIX-breaks.csv, PREFIX.png and PREFIX-summary.json.
+
+Bodies do not migrate. The lattice's particles move along x by a small fraction of the slab
+(the arms bend in z), bonds are never made during a run and the DCB's crack faces open, so the
+slabs and their copies are fixed at the split: the collider that mpy needs for the subdomains'
+bounds is removed after it, and no contact between particles is ever created (the
+InteractionLoop is left out; every bond is the engine's). Refused, with a ValueError: tests with
+crack faces that touch (their own collider: ELS, FRMM, ENF, MMB), the loading controller and the
+quasi-static checks (both need the whole lattice in one process), and bonds left as
+interactions.
+"""
+import json
+import math
+import time
+
+import numpy as np
+from yade import O
+from yade.wrapper import (Bo1_Sphere_Aabb, InsertionSortCollider, InteractionLoop, NewtonIntegrator,
+                          ParallelBondEngine, PyRunner)
+
+from delam import breaks, packing, report, runner
+
+#: the state of this process's run (``Sampler``), for the PyRunner's command
+_sampler = None
+
+
+def processes():
+    """(rank, number of processes) of this process: (0, 1) unless launched by mpirun."""
+    import os
+    size = int(os.environ.get("OMPI_COMM_WORLD_SIZE", os.environ.get("PMI_SIZE", "1")))
+    if size == 1:
+        return 0, 1
+    from yade import mpy
+    return mpy.rank, mpy.numThreads
+
+
+def decompose(x, workers):
+    """Subdomain (1 .. *workers*) of each particle from its x [m]: *workers* slabs along x holding
+    equal numbers of particles (particles at one x go to one slab)."""
+    x = np.asarray(x, float)
+    if workers < 1:
+        raise ValueError(f"workers must be at least 1, got {workers}")
+    if len(x) < 2 * workers:
+        raise ValueError(f"{len(x)} particles cannot make {workers} subdomains")
+    edges = np.quantile(x, np.arange(1, workers) / workers)
+    return 1 + np.searchsorted(edges, x, side="right")
+
+
+def check(test):
+    """Raise ValueError if *test* cannot run under mpy (module docstring): its parameter named."""
+    p = test.p
+    if getattr(test, "collider", None) is not None:
+        raise ValueError(f"{test.name}: crack faces that touch (a collider) are not supported under MPI; the DCB's open")
+    if getattr(p, "control", False):
+        raise ValueError("control must be False under MPI: the loading controller needs the whole lattice in one process")
+    if test.engine is None:
+        raise ValueError("fast_bonds must be True under MPI: the bonds must be the ParallelBondEngine's")
+    if any(i.isReal for i in O.interactions):
+        raise ValueError("every bond must be the ParallelBondEngine's under MPI (real interactions remain)")
+    if test.runners or test.controllers:
+        raise ValueError(f"{test.name}: its PyRunners (vtk, slow_from) are not supported under MPI")
+
+
+class Sampler:
+    """The run's rows (``runner.COLUMNS``), each summed over the processes' shares: every
+    process adds what its own particles and bonds give, the sums are reduced, and every process
+    gets the same row (and pauses at the same step at the target)."""
+
+    def __init__(self, test, interval, comm=None):
+        self.test, self.interval, self.comm, self.rows, self.own = test, interval, comm, [], None
+        self.rank = comm.Get_rank() if comm is not None else 0
+
+    def _owned(self, ids):
+        return [i for i in ids if O.bodies[i] is not None and O.bodies[i].subdomain == self.rank]
+
+    def shares(self):
+        """This process's share: force on and height of the upper and lower load lines, their
+        counts, kinetic energy of its particles, broken primary and softening bonds it counts."""
+        if self.own is None:  # after the split: the particles this process integrates
+            t = self.test
+            self.own = (self._owned(t.upper), self._owned(t.lower),
+                        [b.id for b in O.bodies if b is not None and b.subdomain == self.rank and not b.isSubdomain])
+        up, low, mine = self.own
+        fz = lambda ids: sum(O.forces.f(i)[2] for i in ids)
+        z = lambda ids: sum(O.bodies[i].state.pos[2] for i in ids)
+        kinetic = sum(_kinetic(O.bodies[i].state) for i in mine)
+        roles = np.asarray(engine().breaks.role, int)
+        n1, n2 = (np.count_nonzero(roles == packing.ROLE_IDS[name]) for name in ("primary", "softening"))
+        return np.array([fz(up), fz(low), z(up), len(up), z(low), len(low), kinetic, n1, n2], float)
+
+    def sample(self):
+        """One row from the summed shares; pause at the target."""
+        s = self.shares()
+        if self.comm is not None:
+            from mpi4py import MPI
+            s = self.comm.allreduce(s, op=MPI.SUM)
+        t = self.test
+        load = 0.5 * (-s[0] + s[1]) * t.scale
+        opening = s[2] / s[3] - s[4] / s[5] - t.gap0
+        n1, n2 = s[7], s[8]
+        a1 = t.p.a0 + n1 / t.n_primary * t.bonded_length
+        a2 = t.p.a0 + (n2 / t.n_soft * t.bonded_length if t.n_soft else 0.0)
+        self.rows.append((opening * 1e3, load, a1 * 1e3, a2 * 1e3, n1, n2, s[6], math.nan, math.nan, O.time, O.iter,
+                          t.rate))
+        if opening >= t.target:
+            O.pause()
+
+    @property
+    def table(self):
+        """The rows as an array (columns: ``runner.COLUMNS``)."""
+        return np.array(self.rows, float).reshape(-1, len(runner.COLUMNS))
+
+
+def _kinetic(s):
+    """Kinetic energy [J] of a particle's State *s*: translation and rotation (diagonal inertia)."""
+    w, inertia = s.angVel, s.inertia
+    return 0.5 * s.mass * s.vel.squaredNorm() + 0.5 * sum(inertia[k] * w[k] ** 2 for k in range(3))
+
+
+def engine():
+    """The scene's ``ParallelBondEngine`` (after mpy's split, the process's own copy)."""
+    return next(e for e in O.engines if isinstance(e, ParallelBondEngine))
+
+
+def _sample():
+    """The PyRunner's call: this process's ``Sampler``."""
+    _sampler.sample()
+
+
+def run(test, prefix, interval=None, quiet=False):
+    """Run *test* (built from its parameters) to its target under mpy if launched by mpirun with
+    a master and at least one worker, else in this process, the same engines either way; the
+    master (or the single process) writes PREFIX.csv, PREFIX-breaks.csv, PREFIX.png and
+    PREFIX-summary.json. Returns (table, summary) on the master, (None, None) on a worker."""
+    global _sampler
+    check(test)
+    rank, size = processes()
+    interval = interval or test.p.interval
+    O.engines = [e for e in O.engines if not isinstance(e, InteractionLoop)]  # every bond is the engine's
+    comm, sub = None, np.zeros(len(O.bodies), int)
+    if size > 1:
+        from yade import mpy
+        comm = mpy.comm
+        workers = size - 1
+        sub = decompose([b.state.pos[0] for b in O.bodies], workers)
+        for b, k in zip(O.bodies, sub):
+            b.subdomain = int(k)
+        r = min(b.shape.radius for b in O.bodies)
+        # mpy finds a subdomain's neighbours by the collider's bounds: within one bond of a slab
+        O.engines = O.engines[:1] + [InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.5 * r)] + O.engines[1:]
+        mpy.VERBOSE_OUTPUT, mpy.ACCUMULATE_FORCES, mpy.ERASE_REMOTE_MASTER = False, False, True
+    e = engine()
+    crossing = int(np.count_nonzero(sub[np.asarray(e.id1)] != sub[np.asarray(e.id2)]))  # bonds computed on two sides
+    _sampler = Sampler(test, interval, comm)
+    O.engines = O.engines + [PyRunner(command="import delam.mpi; delam.mpi._sample()", iterPeriod=interval,
+                                      label="delamMpiSampler")]
+    steps = int(2 * test.steps) + interval
+    t0 = time.time()
+    if comm is None:
+        O.run(steps, True)
+    else:
+        from yade import mpy
+        mpy.mpirun(1)  # the split: the master's scene to the workers, the subdomains' copies
+        O.engines = [e for e in O.engines if not isinstance(e, InsertionSortCollider)]  # bodies do not migrate
+        for e in O.engines:
+            if isinstance(e, PyRunner) and e.label == "collisionChecker":
+                e.dead = True
+        O.run(steps - 1, True)
+    wall = time.time() - t0
+    record = breaks.break_record(engine())
+    if comm is not None:
+        parts = comm.gather(record, root=0)
+        if rank != 0:
+            return None, None
+        record = {k: np.concatenate([p[k] for p in parts]) for k in record}
+        order = np.lexsort((record["ids"][:, 1], record["ids"][:, 0], record["iter"]))
+        record = {k: v[order] for k, v in record.items()}
+    table = _sampler.table
+    np.savetxt(prefix + ".csv", table, delimiter=",", comments="", fmt="%.9g",
+               header=",".join(f"{n}[{u}]" for n, u in runner.COLUMNS))
+    breaks.write_record(record, prefix + "-breaks.csv")
+    report.plot(test, table, prefix + ".png")
+    ids = record["ids"]
+    s = dict(report.against_cbt(test, table[:, 0], report.smoothed(table[:, 1])), wall=wall, steps=O.iter,
+             processes=size, particles=test.lam.n_particles, bonds=test.lam.n_bonds, breaks=int(len(ids)),
+             crossing_bonds=crossing, crossing_breaks=int(np.count_nonzero(sub[ids[:, 0]] != sub[ids[:, 1]])))
+    runner.write_summary(s, prefix + "-summary.json")
+    if not quiet:
+        print(f"{test.name} under MPI ({size} processes): peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
+              f"(CBT {100 * s['peak_load_error']:+.1f}%), {s['breaks']} breaks, {s['steps']} steps, wall {wall:.0f} s")
+    return table, s

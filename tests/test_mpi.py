@@ -1,0 +1,61 @@
+"""The bond engine and the DCB under yade.mpy (``delam.mpi``): a master and two workers, the
+specimen split along its length, give the serial run's breaks in the same order and its curve."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+from delam import breaks, mpi
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, "..", "scripts", "dcb_mpi.py")
+# a short DCB whose crack grows across the middle of its length, where two workers meet
+LINE = dict(PRESET="'paper'", length=0.03, a0=0.013, layers=2, model_width=2 * 0.54e-3, rate=1.0, damping=0.2,
+            target=3.0e-3, interval=100)
+
+
+def _run(tmp_path, processes):
+    """Run scripts/dcb_mpi.py on the table line LINE in *processes* processes; its outputs."""
+    table = tmp_path / "mpi.table"
+    out = f"np{processes}"
+    table.write_text(" ".join(list(LINE) + ["OUT"]) + "\n" + " ".join(str(v) for v in LINE.values()) + f" '{out}'\n")
+    env = dict(os.environ, YADE_BATCH=f"{table}:2", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_btl="self,vader", OMP_NUM_THREADS="1")
+    cmd = ["yade", "-n", "-x", SCRIPT]
+    if processes > 1:
+        cmd = ["mpirun", "-np", str(processes), "--oversubscribe"] + cmd
+    done = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    curve = np.loadtxt(tmp_path / f"{out}.csv", delimiter=",", skiprows=1, ndmin=2)
+    return curve, breaks.read_break_csv(tmp_path / f"{out}-breaks.csv"), json.loads((tmp_path / f"{out}-summary.json").read_text())
+
+
+@pytest.mark.slow
+def test_master_and_two_workers_give_the_serial_runs_breaks_and_curve(tmp_path):
+    """Same breaks (step, particles, role) in the same order and the same load-opening curve to
+    rounding, with bonds across the two workers' boundary among those that broke (the crack grew
+    through it): a bond computed on both sides is decided alike, and counted once."""
+    serial_curve, serial_breaks, serial = _run(tmp_path, 1)
+    curve, rec, s = _run(tmp_path, 3)
+    assert s["processes"] == 3 and serial["processes"] == 1
+    assert len(serial_breaks["iter"]) > 20 and s["crossing_breaks"] > 0
+    for key in ("iter", "ids", "role"):
+        assert np.array_equal(rec[key], serial_breaks[key]), key
+    for key in ("GI", "GII", "energy", "pos"):
+        np.testing.assert_allclose(rec[key], serial_breaks[key], rtol=1e-9, atol=1e-12)
+    assert curve.shape == serial_curve.shape
+    np.testing.assert_allclose(curve[:, :6], serial_curve[:, :6], rtol=1e-9, atol=1e-12)  # opening, load, cracks, counts
+    np.testing.assert_allclose(curve[:, 6], serial_curve[:, 6], rtol=1e-9, atol=1e-15)  # kinetic energy, summed
+
+
+def test_decomposition_is_slabs_of_equal_count():
+    """Slabs along x with equal numbers of particles, particles at one x in one slab."""
+    x = np.repeat(np.arange(12.0), 3)
+    sub = mpi.decompose(x, 3)
+    assert sorted(np.bincount(sub)[1:]) == [12, 12, 12]
+    assert all(len(set(sub[x == v])) == 1 for v in np.unique(x))
+    assert np.all(np.diff(sub[np.argsort(x, kind="stable")]) >= 0)
+    with pytest.raises(ValueError, match="workers"):
+        mpi.decompose(x, 0)
