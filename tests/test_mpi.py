@@ -59,3 +59,14 @@ def test_decomposition_is_slabs_of_equal_count():
     assert np.all(np.diff(sub[np.argsort(x, kind="stable")]) >= 0)
     with pytest.raises(ValueError, match="workers"):
         mpi.decompose(x, 0)
+
+
+def test_what_needs_the_whole_lattice_is_refused_naming_it():
+    """The loading controller needs the whole lattice in one process: refused under MPI, by name."""
+    from delam import dcb
+    t = dcb.DCB(dcb.params("paper", layers=2, model_width=2 * 0.54e-3, length=0.03, a0=0.01, control=True))
+    with pytest.raises(ValueError, match="control"):
+        mpi.check(t)
+    t = dcb.DCB(dcb.params("paper", layers=2, model_width=2 * 0.54e-3, length=0.03, a0=0.01, fast_bonds=False))
+    with pytest.raises(ValueError, match="fast_bonds"):
+        mpi.check(t)
