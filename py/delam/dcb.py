@@ -385,9 +385,12 @@ class DCB:
 
     def load(self):
         """Force pulling the arms apart [N], for the specimen's width."""
-        up = -sum(O.forces.f(i)[2] for i in self.upper)
-        low = sum(O.forces.f(i)[2] for i in self.lower)
-        return 0.5 * (up + low) * self.scale
+        return self.load_of(sum(O.forces.f(i)[2] for i in self.upper), sum(O.forces.f(i)[2] for i in self.lower))
+
+    def load_of(self, upper, lower):
+        """``load`` from the z forces [N] summed over the upper and the lower load line (of the
+        model's width)."""
+        return 0.5 * (-upper + lower) * self.scale
 
     def broken_counts(self):
         """Numbers of broken primary and softening bonds."""
@@ -397,7 +400,10 @@ class DCB:
 
     def crack_lengths(self):
         """Area-equivalent crack lengths [m] of the primary and the softening fronts, from the load line."""
-        n1, n2 = self.broken_counts()
+        return self.crack_lengths_of(*self.broken_counts())
+
+    def crack_lengths_of(self, n1, n2):
+        """``crack_lengths`` with *n1* primary and *n2* softening bonds broken [m]."""
         return (self.p.a0 + n1 / self.n_primary * self.bonded_length,
                 self.p.a0 + (n2 / self.n_soft * self.bonded_length if self.n_soft else 0.0))
 

@@ -113,11 +113,10 @@ class Sampler:
             from mpi4py import MPI
             s = self.comm.allreduce(s, op=MPI.SUM)
         t = self.test
-        load = 0.5 * (-s[0] + s[1]) * t.scale
-        opening = s[2] / s[3] - s[4] / s[5] - t.gap0
+        load = t.load_of(s[0], s[1])
+        opening = s[2] / s[3] - s[4] / s[5] - t.gap0  # DCB._gap of the summed heights
         n1, n2 = s[7], s[8]
-        a1 = t.p.a0 + n1 / t.n_primary * t.bonded_length
-        a2 = t.p.a0 + (n2 / t.n_soft * t.bonded_length if t.n_soft else 0.0)
+        a1, a2 = t.crack_lengths_of(n1, n2)
         self.rows.append((opening * 1e3, load, a1 * 1e3, a2 * 1e3, n1, n2, s[6], math.nan, math.nan, O.time, O.iter,
                           t.rate))
         if opening >= t.target:
