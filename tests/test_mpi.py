@@ -22,7 +22,7 @@ def _run(tmp_path, processes):
     out = f"np{processes}"
     table.write_text(" ".join(list(LINE) + ["OUT"]) + "\n" + " ".join(str(v) for v in LINE.values()) + f" '{out}'\n")
     env = dict(os.environ, YADE_BATCH=f"{table}:2", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_btl="self,vader", OMP_NUM_THREADS="1")
+               OMPI_MCA_btl="self,vader", OMPI_MCA_mpi_yield_when_idle="1", OMP_NUM_THREADS="1")
     cmd = ["yade", "-n", "-x", SCRIPT]
     if processes > 1:
         cmd = ["mpirun", "-np", str(processes), "--oversubscribe"] + cmd
