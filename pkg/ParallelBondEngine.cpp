@@ -80,23 +80,10 @@ void ParallelBondEngine::layout(size_t nBodies)
 	const size_t n = id1.size();
 	// dropped bonds not yet compacted (after a load from file too, so that compaction comes at the same step)
 	removed = std::count_if(bonded.begin(), bonded.end(), [](int s) { return s < 0; });
-	chunks.assign(nChunks, Chunk {});
-	// Chunks by ranges of the first particle (adopt sorts the bonds by it): a bond then stays in its chunk whatever other bonds
-	// are dropped or computed by another process, and each particle's force is summed in the same grouping in a serial scene,
-	// after a compaction and under yade.mpy.
-	const bool byParticle = std::is_sorted(id1.begin(), id1.end());
-	if (chunkSpan <= 0)
-		for (size_t b = 0; b < n; b++) // a scene saved before chunkSpan existed
-			chunkSpan = std::max(chunkSpan, std::max(id1[b], id2[b]) + 1);
-	for (size_t c = 0; c < chunks.size(); c++) {
-		if (byParticle) {
-			const auto edge = [&](size_t k) { return int(k * size_t(chunkSpan) / chunks.size()); };
-			chunks[c].begin = size_t(std::lower_bound(id1.begin(), id1.end(), edge(c)) - id1.begin());
-			chunks[c].end   = c + 1 < chunks.size() ? size_t(std::lower_bound(id1.begin(), id1.end(), edge(c + 1)) - id1.begin()) : n;
-		} else {
-			chunks[c].begin = c * n / chunks.size();
-			chunks[c].end   = (c + 1) * n / chunks.size();
-		}
+	chunks.assign(std::min<size_t>(nChunks, std::max<size_t>(n, 1)), Chunk {});
+	for (size_t k = 0; k < chunks.size(); k++) {
+		chunks[k].begin = k * n / chunks.size();
+		chunks[k].end   = (k + 1) * n / chunks.size();
 	}
 	local1.resize(n);
 	local2.resize(n);
@@ -355,7 +342,7 @@ void ParallelBondEngine::action()
 		if (sum.fracture != 0) scene->energy->add(sum.fracture, "bondFracture", fractureIx, /*reset*/ false);
 		if (sum.friction != 0) scene->energy->add(sum.friction, "contactFriction", frictionIx, /*reset*/ false);
 	}
-	if (removed > long(id1.size()) / 16) compact();
+	if (compactDropped and removed > long(id1.size()) / 16) compact();
 }
 
 // The bonds of one chunk; returns how many were dropped. Compiled twice, for baseline x86-64 and for x86-64-v3 (AVX2, FMA),
@@ -525,10 +512,8 @@ long ParallelBondEngine::adopt(bool all)
 		rotation0.push_back(q1.conjugate() * q2);
 		contact.push_back(Vector3r(phys.contactKn, phys.contactKs, phys.tangensOfFrictionAngle));
 	}
-	for (const auto& t : taken) {
-		chunkSpan = std::max(chunkSpan, std::max(t.I->getId1(), t.I->getId2()) + 1);
+	for (const auto& t : taken)
 		scene->interactions->erase(t.I->getId1(), t.I->getId2(), t.I->linIx);
-	}
 	criticalDt = criticalTimeStep();
 	return long(taken.size());
 }

@@ -11,9 +11,11 @@ integrates its own particles (NewtonIntegrator skips the others) and holds copie
 neighbours' particles within one bond of its slab (the collider's bounds, widened by
 ``verletDist``), whose states mpy sends after every step. The ``ParallelBondEngine`` computes
 each bond of which the process holds both particles and integrates one: a bond across two slabs
-is computed on both sides from the same states in the same order (its chunk is fixed by its
-first particle), so both sides apply the same forces and decide its break alike; its energies
-and its break count on the process of its first particle. The master holds no particle: every
+is computed on both sides from the same states with the same arithmetic, so both sides apply
+the same forces and decide its break alike; its energies and its break count on the process of
+its first particle. Every process holds the whole bond list in the same chunks, never
+compacted (``compactDropped`` off, in one process too): each particle's force is summed in the
+same grouping on every process, and the run equals the one-process run to the last digit. The master holds no particle: every
 *interval* steps the processes sum their shares of the load, the opening, the broken bonds and
 the kinetic energy (``Sampler``), and at the end the master gathers the break record and writes
 PREFIX.csv, PREFIX-breaks.csv, PREFIX.png and PREFIX-summary.json.
@@ -167,6 +169,7 @@ def run(test, prefix, interval=None, quiet=False):
         O.engines = O.engines[:1] + [InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.5 * r)] + O.engines[1:]
         mpy.VERBOSE_OUTPUT, mpy.ACCUMULATE_FORCES, mpy.ERASE_REMOTE_MASTER = False, False, True
     e = engine()
+    e.compactDropped = False  # every process keeps the one-process chunks (ParallelBondEngine.compactDropped)
     crossing = int(np.count_nonzero(sub[np.asarray(e.id1)] != sub[np.asarray(e.id2)]))  # bonds computed on two sides
     _sampler = Sampler(test, interval, comm)
     O.engines = O.engines + [PyRunner(command="import delam.mpi; delam.mpi._sample()", iterPeriod=interval,

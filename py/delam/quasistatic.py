@@ -208,10 +208,14 @@ def distance(test, load):
     So the distance is taken against that load, a lower bound of the run's distance where its
     crack lags. Returns a dict: ``displacement`` [mm], ``load``, ``static`` (the static load of
     the run's crack state) [N], ``failure_index`` (F) [-] and ``distance`` =
-    load sqrt(max(F, 1)) / static - 1 [-]."""
+    load sqrt(max(F, 1)) / static - 1 [-]; all nan where the statics is singular (the broken bonds
+    left the linear lattice a mechanism: its strain energy of the 1 mm move comes out <= 0)."""
     d = test.displacement() * 1e3
     bonds, arr = statics.interface_bonds()
     u, per_mm, energy = opening(test, contacts=run_contacts(test))
+    if not energy > 0:  # K u = f singular: the broken bonds left a mechanism in the linear lattice
+        return dict(displacement=d, load=load, static=math.nan, failure_index=math.nan, distance=math.nan,
+                    frequency=math.nan)
     index = float(statics.interface_response(arr, u)["failureIndex"].max()) * d * d if bonds else 0.0
     static = per_mm * d
     critical = static / math.sqrt(max(index, 1.0))

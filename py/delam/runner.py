@@ -90,6 +90,7 @@ class QuasiStaticCheck:
         self.test, self.recorder, self.drop, self.after = test, recorder, drop, after
         self.controller = controller  # a delam.control.LoadingController that learns from each check
         self.rows, self.highest, self.waited = [], 0.0, 0  # waited: samples a due check has waited
+        self.singular = 0  # checks left out: the statics of their crack state had a mechanism
         self.next = self.step = None  # displacement of the next check and the spacing of the later ones [mm]
         # on the recorder's samples, before its pause at the target: a PyRunner after it could run
         # after the run has returned (the pause ends the step while the caller goes on)
@@ -115,7 +116,8 @@ class QuasiStaticCheck:
             self.waited += 1
             return
         self.waited = 0
-        self.check(load)
+        if not self.check(load):
+            return  # the statics of this crack state is singular: retried at the next sample
         if self.next is None:
             self.step = (self.test.target * 1e3 - d) / self.after
             self.next = d + self.step
@@ -123,9 +125,14 @@ class QuasiStaticCheck:
             self.next += self.step
 
     def check(self, load):
-        """One check at the current state, the run's *load* [N] against its statics: a row."""
+        """One check at the current state, the run's *load* [N] against its statics: a row; False
+        (no row) if the statics of this crack state has a mechanism (``quasistatic.distance``)."""
         out = self.measure(load)
+        if not math.isfinite(out["distance"]):
+            self.singular += 1
+            return False
         self.rows.append(tuple(float(out[c]) for c in self.COLUMNS))
+        return True
 
     def measure(self, load=None):
         """``quasistatic.distance`` now, for *load* [N] (the median of the recorder's last
@@ -135,7 +142,7 @@ class QuasiStaticCheck:
         if load is None:
             load = float(np.median([r[1] for r in self.recorder.rows[-window:]]))
         out = quasistatic.distance(self.test, load)
-        if self.controller is not None:
+        if self.controller is not None and math.isfinite(out["distance"]):
             self.controller.calibrate(out, window * self.recorder.interval)
         return out
 
