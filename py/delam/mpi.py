@@ -91,6 +91,7 @@ class Sampler:
         self.rank = comm.Get_rank() if comm is not None else 0
 
     def _owned(self, ids):
+        """The particles among *ids* that this process integrates."""
         return [i for i in ids if O.bodies[i] is not None and O.bodies[i].subdomain == self.rank]
 
     def shares(self):
