@@ -36,6 +36,11 @@ def break_record(law):
             rec[key] = np.array(values, dtype=int)
         else:
             rec[key] = np.array(values, dtype=float)
+    return sorted_record(rec)
+
+
+def sorted_record(rec):
+    """A break record (``break_record``'s dict) with its rows sorted by iteration and particle ids."""
     order = np.lexsort((rec["ids"][:, 1], rec["ids"][:, 0], rec["iter"]))
     return {key: value[order] for key, value in rec.items()}
 

@@ -392,9 +392,9 @@ class DCB:
         model's width)."""
         return 0.5 * (-upper + lower) * self.scale
 
-    def broken_counts(self):
-        """Numbers of broken primary and softening bonds."""
-        roles = np.asarray(self.lam.law.breaks.role, int)
+    def broken_counts(self, record=None):
+        """Numbers of broken primary and softening bonds in the break *record* (the law's if None)."""
+        roles = np.asarray((record if record is not None else self.lam.law.breaks).role, int)
         return (int(np.count_nonzero(roles == packing.ROLE_IDS["primary"])),
                 int(np.count_nonzero(roles == packing.ROLE_IDS["softening"])))
 

@@ -38,7 +38,7 @@ from yade import O
 from yade.wrapper import (Bo1_Sphere_Aabb, InsertionSortCollider, InteractionLoop, NewtonIntegrator,
                           ParallelBondEngine, PyRunner)
 
-from delam import breaks, packing, report, runner
+from delam import breaks, report, runner
 
 #: the state of this process's run (``Sampler``), for the PyRunner's command
 _sampler = None
@@ -105,8 +105,7 @@ class Sampler:
         fz = lambda ids: sum(O.forces.f(i)[2] for i in ids)
         z = lambda ids: sum(O.bodies[i].state.pos[2] for i in ids)
         kinetic = sum(_kinetic(O.bodies[i].state) for i in mine)
-        roles = np.asarray(engine().breaks.role, int)
-        n1, n2 = (np.count_nonzero(roles == packing.ROLE_IDS[name]) for name in ("primary", "softening"))
+        n1, n2 = self.test.broken_counts(engine().breaks)  # this process's copy of the engine (after mpy's split)
         return np.array([fz(up), fz(low), z(up), len(up), z(low), len(low), kinetic, n1, n2], float)
 
     def sample(self):
@@ -193,12 +192,9 @@ def run(test, prefix, interval=None, quiet=False):
         parts = comm.gather(record, root=0)
         if rank != 0:
             return None, None
-        record = {k: np.concatenate([p[k] for p in parts]) for k in record}
-        order = np.lexsort((record["ids"][:, 1], record["ids"][:, 0], record["iter"]))
-        record = {k: v[order] for k, v in record.items()}
+        record = breaks.sorted_record({k: np.concatenate([p[k] for p in parts]) for k in record})
     table = _sampler.table
-    np.savetxt(prefix + ".csv", table, delimiter=",", comments="", fmt="%.9g",
-               header=",".join(f"{n}[{u}]" for n, u in runner.COLUMNS))
+    runner.write_table(table, prefix + ".csv")
     breaks.write_record(record, prefix + "-breaks.csv")
     report.plot(test, table, prefix + ".png")
     ids = record["ids"]

@@ -148,7 +148,7 @@ def tip_energy_share(test, cells=2, skip=1):
     *cells* cells, dC/dA = 2 G / P^2 integrates (trapezoids) to C_m - C_s = 2 G dA sum (1/P_k^2 +
     1/P_k+1^2) / 2: G with no model of C(a), in any test. The first *skip* cells are left out: the
     crack leaves the pre-crack's tip before its process zone has formed (under sliding, G at the
-    first cell's breaks is a few per cent below its value after). G_c is the criterion's at the
+    first cell's breaks is below its value after: doc/results.md, "The tip-energy rule"). G_c is the criterion's at the
     mode ratio G_II / G of those primary bonds' release rates (``lefm.critical_energy``). Every
     index is of degree 1 in the release rates, so eta G_c on every bond scales G by eta:
     eta = G_c / G. A spacing that does not resolve the tip lets a brittle bond release more than

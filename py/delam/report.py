@@ -128,7 +128,8 @@ def quasi_static_text(s):
         return ""
     text = (f"; against the statics of its own crack state ("
             f"{s['quasi_static_checks']} checks): {100 * s['quasi_static_peak']:+.1f}% past the peak, "
-            f"after it RMS " + (f"{100 * s['quasi_static_rms']:.1f}%" if math.isfinite(s["quasi_static_rms"]) else "n/a"))
+            f"after it RMS " + (f"{100 * s['quasi_static_rms']:.1f}%" if math.isfinite(s["quasi_static_rms"]) else "n/a")
+            + (f", {s['quasi_static_singular']} left out (singular statics)" if s.get("quasi_static_singular") else ""))
     worst, tol = s["quasi_static_max"], s.get("tolerance")
     if tol is not None and abs(worst) > tol:
         text += (f"\nWARNING: the run strays {100 * worst:+.1f}% from quasi-static, beyond its tolerance "

@@ -67,9 +67,14 @@ class Recorder:
 
     def write_csv(self, path):
         """Write the recorded rows to *path* with a header naming units."""
-        header = ",".join(f"{name}[{unit}]" for name, unit in COLUMNS)
-        np.savetxt(path, self.table, delimiter=",", header=header, comments="", fmt="%.9g")
-        return path
+        return write_table(self.table, path)
+
+
+def write_table(table, path):
+    """Write a run's rows (columns: COLUMNS) to *path* as CSV with a header naming units; returns *path*."""
+    header = ",".join(f"{name}[{unit}]" for name, unit in COLUMNS)
+    np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.9g")
+    return path
 
 
 class QuasiStaticCheck:
@@ -148,23 +153,25 @@ class QuasiStaticCheck:
 
     def state(self):
         """What a checkpoint keeps."""
-        return dict(rows=self.rows, highest=self.highest, next=self.next, step=self.step, waited=self.waited)
+        return dict(rows=self.rows, highest=self.highest, next=self.next, step=self.step, waited=self.waited,
+                    singular=self.singular)
 
     def restore(self, state):
         """Continue from a checkpoint's *state* (``state``)."""
         self.rows = [tuple(r) for r in state["rows"]]
         self.highest, self.next, self.step = state["highest"], state["next"], state["step"]
-        self.waited = state.get("waited", 0)
+        self.waited, self.singular = state.get("waited", 0), state.get("singular", 0)
 
     def summary(self):
         """dict: ``quasi_static_peak`` (the distance just past the peak, nan if the load never fell),
         ``quasi_static_rms`` (RMS of the later checks' distances) and ``quasi_static_max`` (the
-        largest distance in magnitude) [-], ``quasi_static_checks`` (how many)."""
+        largest distance in magnitude) [-], ``quasi_static_checks`` (how many) and
+        ``quasi_static_singular`` (checks left out: their crack state's statics had a mechanism)."""
         dist = np.array([r[-1] for r in self.rows])
         return dict(quasi_static_peak=dist[0] if len(dist) else math.nan,
                     quasi_static_rms=math.sqrt(np.mean(dist[1:] ** 2)) if len(dist) > 1 else math.nan,
                     quasi_static_max=dist[np.argmax(np.abs(dist))] if len(dist) else math.nan,
-                    quasi_static_checks=len(dist))
+                    quasi_static_checks=len(dist), quasi_static_singular=self.singular)
 
     def write_csv(self, path):
         """Write the checks' rows to *path* (COLUMNS, with units in the header); returns *path*."""
