@@ -80,10 +80,19 @@ void ParallelBondEngine::layout(size_t nBodies)
 	const size_t n = id1.size();
 	// dropped bonds not yet compacted (after a load from file too, so that compaction comes at the same step)
 	removed = std::count_if(bonded.begin(), bonded.end(), [](int s) { return s < 0; });
-	chunks.assign(std::min<size_t>(nChunks, std::max<size_t>(n, 1)), Chunk {});
-	for (size_t k = 0; k < chunks.size(); k++) {
-		chunks[k].begin = k * n / chunks.size();
-		chunks[k].end   = (k + 1) * n / chunks.size();
+	if (not chunkEnds.empty() and size_t(chunkEnds.back()) != n) chunkEnds.clear(); // bonds added since keepComputed
+	if (chunkEnds.empty()) {
+		chunks.assign(std::min<size_t>(nChunks, std::max<size_t>(n, 1)), Chunk {});
+		for (size_t k = 0; k < chunks.size(); k++) {
+			chunks[k].begin = k * n / chunks.size();
+			chunks[k].end   = (k + 1) * n / chunks.size();
+		}
+	} else { // the chunks of the whole list, kept through keepComputed: each particle's sums grouped as before
+		chunks.assign(chunkEnds.size(), Chunk {});
+		for (size_t k = 0; k < chunks.size(); k++) {
+			chunks[k].begin = k ? size_t(chunkEnds[k - 1]) : 0;
+			chunks[k].end   = size_t(chunkEnds[k]);
+		}
 	}
 	local1.resize(n);
 	local2.resize(n);
@@ -425,9 +434,19 @@ void ParallelBondEngine::limitTimeStep()
 // Drop the entries of bonds that broke and separated, keeping the order of the others.
 void ParallelBondEngine::compact()
 {
-	size_t out = 0;
-	for (size_t b = 0; b < id1.size(); b++) {
-		if (bonded[b] < 0) continue;
+	keepOnly([this](size_t b) { return bonded[b] >= 0; });
+	removed = 0;
+}
+
+// Keep the bonds for which keep(b) holds, in their order; bonds kept through keepComputed keep their chunks.
+template <class Keep> void ParallelBondEngine::keepOnly(Keep keep)
+{
+	size_t            out = 0;
+	std::vector<long> ends;
+	for (size_t b = 0, c = 0; b < id1.size(); b++) {
+		for (; not chunkEnds.empty() and c < chunkEnds.size() and size_t(chunkEnds[c]) <= b; c++)
+			ends.push_back(long(out));
+		if (not keep(b)) continue;
 		id1[out]                = id1[b];
 		id2[out]                = id2[b];
 		role[out]               = role[b];
@@ -441,6 +460,10 @@ void ParallelBondEngine::compact()
 		contact[out]            = contact[b];
 		out++;
 	}
+	if (not chunkEnds.empty()) {
+		ends.resize(chunkEnds.size(), long(out));
+		chunkEnds = ends;
+	}
 	for (auto* v : { &id1, &id2, &role, &bonded })
 		v->resize(out);
 	for (auto* v : { &radius1, &radius2, &initialPenetration })
@@ -448,7 +471,30 @@ void ParallelBondEngine::compact()
 	for (auto* v : { &normal, &shearForce, &contact })
 		v->resize(out);
 	rotation0.resize(out);
-	removed = 0;
+	layoutBonds = 0; // lay the chunks out again at the next step
+}
+
+long ParallelBondEngine::keepComputed()
+{
+	if (not scene) scene = Omega::instance().getScene().get();
+	const size_t nBodies = scene->bodies->size();
+	const size_t before  = id1.size();
+	if (before == 0) return 0;
+	layout(nBodies); // the chunks of the list as it is
+	chunkEnds.clear();
+	for (const Chunk& ch : chunks)
+		chunkEnds.push_back(long(ch.end));
+	gather(nBodies);
+	keepOnly([this](size_t b) { return computed(b); });
+	for (auto* v : { &id1, &id2, &role, &bonded })
+		v->shrink_to_fit();
+	for (auto* v : { &radius1, &radius2, &initialPenetration })
+		v->shrink_to_fit();
+	for (auto* v : { &normal, &shearForce, &contact })
+		v->shrink_to_fit();
+	rotation0.shrink_to_fit();
+	removed = std::count_if(bonded.begin(), bonded.end(), [](int st) { return st < 0; });
+	return long(before - id1.size());
 }
 
 long ParallelBondEngine::adopt(bool all)

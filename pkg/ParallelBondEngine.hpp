@@ -80,10 +80,12 @@ class ParallelBondEngine : public GlobalEngine {
 	bool       rolesChanged();
 	void       refreshTypes();
 	void       compact();
+	template <class Keep> void keepOnly(Keep keep);
 
 public:
 	void                action() override;
 	long                adopt(bool all);
+	long                keepComputed();
 	long                size() const { return long(bonded.size()) - long(std::count(bonded.begin(), bonded.end(), -1)); }
 	long                countIntact() const;
 	boost::python::list pyRoles() const;
@@ -116,6 +118,7 @@ public:
 		((Real,maxFailureIndex,0,(Attr::readonly|Attr::noSave),"Largest failure index (left side of Eq. 10, or of the role's :yref:`criterion<ParallelBondRole.criterion>`) over the breakable bonds in the last step, the bonds that broke in it included [-]: how near the interface is to its next break, at no extra cost."))
 		((std::vector<Real>,maxFailureIndexByRole,,(Attr::readonly|Attr::noSave),"``maxFailureIndex`` of each role in :yref:`roles<ParallelBondEngine.roles>` (0 for a role that cannot break or has no intact bond; NaN from the 17th role on) [-]: how near a given kind of bond (say the crack front's primary bonds) is to failure."))
 		((bool,compactDropped,true,,"Drop the bonds that broke and separated from the arrays once they are a sixteenth of them (a shorter loop). Off, every bond keeps its place and its chunk: ``delam.mpi`` turns it off, since a process drops only the bonds it computes, and the chunks, and with them the grouping of each particle's sums, would differ from process to process."))
+		((std::vector<long>,chunkEnds,,Attr::hidden,"End (one past the last bond) of each chunk when the bonds are those kept by :yref:`keepComputed<ParallelBondEngine.keepComputed>`, empty otherwise (the chunks split the list evenly) [-]."))
 		((long,dtLimited,0,Attr::readonly,"How many times :yref:`O.dt<Omega.dt>` was reduced to :yref:`criticalDt<ParallelBondEngine.criticalDt>` [-]."))
 		((int,elasticIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondElastic`` in :yref:`O.energy<Omega.energy>`."))
 		((int,fractureIx,-1,(Attr::hidden|Attr::noSave),"Index of ``bondFracture`` in :yref:`O.energy<Omega.energy>`."))
@@ -126,6 +129,8 @@ public:
 		/* py */
 		.def("adopt",&ParallelBondEngine::adopt,(boost::python::arg("all")=false),
 			"Move the intact parallel bonds of :yref:`O.interactions<Omega.interactions>` into the engine (see the class description for the ones left there unless *all*); return how many were moved. Bonds already held are kept.")
+		.def("keepComputed",&ParallelBondEngine::keepComputed,
+			"Drop the bonds this process does not compute (under :ref:`yade.mpy<mpy>`, after the split: those without both particles here or without one it integrates), so that a process holds its share of the bonds and not all of them; return how many were dropped. The bonds kept stay in the chunks they had, so each particle's forces are summed in the same grouping as before. Call it only while bodies do not migrate: a bond dropped is not brought back.")
 		.def("__len__",&ParallelBondEngine::size,"Number of bonds and crack-face contacts held.")
 		.def("countIntact",&ParallelBondEngine::countIntact,"Number of intact bonds held.")
 		.add_property("roles",&ParallelBondEngine::pyRoles,"The :yref:`ParallelBondRole` objects of the held bonds (``role`` indexes them).")

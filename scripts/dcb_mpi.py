@@ -14,5 +14,5 @@ from delam import dcb, mpi, runner
 
 p, out = runner.params_from_table(dcb.DCBParams, lambda preset, **kw: dcb.params(preset, **{"control": False, **kw}),
                                   out="dcb_mpi")
-test = dcb.DCB(p)
+test = mpi.build_in_turn(lambda: dcb.DCB(p))
 mpi.run(test, out)

@@ -50,13 +50,18 @@ def test_master_and_two_workers_give_the_serial_runs_breaks_and_curve(tmp_path):
     np.testing.assert_allclose(curve[:, 6], serial_curve[:, 6], rtol=1e-9, atol=1e-15)  # kinetic energy, summed
 
 
-def test_decomposition_is_slabs_of_equal_count():
-    """Slabs along x with equal numbers of particles, particles at one x in one slab."""
+def test_decomposition_is_slabs_of_equal_work():
+    """Slabs along x with equal numbers of particles (or of work, given), particles at one x in
+    one slab."""
     x = np.repeat(np.arange(12.0), 3)
     sub = mpi.decompose(x, 3)
     assert sorted(np.bincount(sub)[1:]) == [12, 12, 12]
     assert all(len(set(sub[x == v])) == 1 for v in np.unique(x))
     assert np.all(np.diff(sub[np.argsort(x, kind="stable")]) >= 0)
+    w = np.where(x < 6, 3.0, 1.0)  # the first half's particles 3 times the work: 12 of the 36 in slab 1
+    assert np.bincount(mpi.decompose(x, 2, weights=w))[1:].tolist() == [12, 24]
+    with pytest.raises(ValueError, match="weights"):
+        mpi.decompose(x, 2, weights=-w)
     with pytest.raises(ValueError, match="workers"):
         mpi.decompose(x, 0)
 
@@ -70,3 +75,37 @@ def test_what_needs_the_whole_lattice_is_refused_naming_it():
     t = dcb.DCB(dcb.params("paper", layers=2, model_width=2 * 0.54e-3, length=0.03, a0=0.01, fast_bonds=False))
     with pytest.raises(ValueError, match="fast_bonds"):
         mpi.check(t)
+
+
+def _half_elsewhere(keep, steps=40000):
+    """A small DCB whose particles beyond mid-length belong to subdomain 1 (integrated by no one
+    here, as a neighbour's on a worker); the engine keeps its share (``keepComputed``) or every
+    bond. Positions after *steps* steps, the break record, the engine and the subdomains."""
+    from yade import O
+    from delam import dcb
+    p = dcb.params("paper", layers=2, model_width=2 * 0.54e-3, length=0.03, a0=0.01, rate=1.0, damping=0.2,
+                   interval=100)
+    test = dcb.DCB(p)
+    x = np.array([b.state.pos[0] for b in O.bodies])
+    sub = (x > np.median(x)).astype(int)
+    for b, k in zip(O.bodies, sub):
+        b.subdomain = int(k)
+    test.engine.compactDropped, test.engine.recordBreaks = False, True
+    dropped = test.engine.keepComputed() if keep else 0
+    O.run(steps, True)
+    return np.array([tuple(b.state.pos) for b in O.bodies]), breaks.break_record(test.engine), test.engine, sub, dropped
+
+
+def test_a_process_keeps_its_share_of_the_bonds_and_their_sums():
+    """``ParallelBondEngine.keepComputed`` keeps exactly the bonds with a particle integrated
+    here, and the run is the same to the last digit as with every bond held: each bond stays in
+    its chunk, so each particle's forces are summed in the same grouping."""
+    pos_all, rec_all, e_all, sub, _ = _half_elsewhere(False)
+    id1, id2 = np.asarray(e_all.id1), np.asarray(e_all.id2)
+    share = int(np.count_nonzero((sub[id1] == 0) | (sub[id2] == 0)))
+    pos, rec, e, _, dropped = _half_elsewhere(True)
+    assert 0 < share < len(id1) and len(e.id1) == share and dropped == len(id1) - share
+    assert np.all((sub[np.asarray(e.id1)] == 0) | (sub[np.asarray(e.id2)] == 0))
+    assert len(rec_all["iter"]) > 0 and np.array_equal(rec["iter"], rec_all["iter"])
+    assert np.array_equal(rec["ids"], rec_all["ids"])
+    assert np.array_equal(pos, pos_all)

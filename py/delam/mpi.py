@@ -4,18 +4,22 @@
     scripts/yade-env yade -n -x scripts/dcb_mpi.py                 # the same run in one process
 
 Every process runs the same script and builds the same scene; ``run`` gives each particle a
-subdomain (``decompose``: slabs of equal particle count along x, the specimen's length, so that
-a boundary between two subdomains cuts the arms and the interface once, across their thickness,
-at the fewest bonds) and ``yade.mpy`` sends the master's scene to the workers. Each worker
+subdomain (``decompose``: slabs along x, the specimen's length, of equal work, each particle
+weighing half of each of its bonds and its integration, so that a boundary between two subdomains cuts the arms and the
+interface once, across their thickness, at the fewest bonds) and ``yade.mpy`` sends the master's scene to the workers. Each worker
 integrates its own particles (NewtonIntegrator skips the others) and holds copies of its
 neighbours' particles within one bond of its slab (the collider's bounds, widened by
 ``verletDist``), whose states mpy sends after every step. The ``ParallelBondEngine`` computes
 each bond of which the process holds both particles and integrates one: a bond across two slabs
 is computed on both sides from the same states with the same arithmetic, so both sides apply
 the same forces and decide its break alike; its energies and its break count on the process of
-its first particle. Every process holds the whole bond list in the same chunks, never
-compacted (``compactDropped`` off, in one process too): each particle's force is summed in the
-same grouping on every process, and the run equals the one-process run to the last digit. The master holds no particle: every
+its first particle. After the split each process keeps only the bonds it computes, each in the
+chunk it had in the whole list (``ParallelBondEngine.keepComputed``), and never compacts them
+(``compactDropped`` off, in one process too): each particle's force is summed in the same
+grouping on every process, and the run equals the one-process run to the last digit. Every
+process builds the whole scene first (mpy's split starts from the master's), one process after
+the other (``build_in_turn``), so its peak memory is the whole lattice's generation; its run then
+holds its share of the bonds and particles (``scripts/bench_mpi.py`` measures both). The master holds no particle: every
 *interval* steps the processes sum their shares of the load, the opening, the broken bonds and
 the kinetic energy (``Sampler``), and at the end the master gathers the break record and writes
 PREFIX.csv, PREFIX-breaks.csv, PREFIX.png and PREFIX-summary.json.
@@ -54,16 +58,23 @@ def processes():
     return mpy.rank, mpy.numThreads
 
 
-def decompose(x, workers):
-    """Subdomain (1 .. *workers*) of each particle from its x [m]: *workers* slabs along x holding
-    equal numbers of particles (particles at one x go to one slab)."""
+def decompose(x, workers, weights=None):
+    """Subdomain (1 .. *workers*) of each particle from its x [m]: *workers* slabs along x of
+    equal total *weights* (each particle's work, e.g. its bonds; None: 1 each, equal counts),
+    particles at one x in one slab."""
     x = np.asarray(x, float)
+    w = np.ones_like(x) if weights is None else np.asarray(weights, float)
     if workers < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
     if len(x) < 2 * workers:
         raise ValueError(f"{len(x)} particles cannot make {workers} subdomains")
-    edges = np.quantile(x, np.arange(1, workers) / workers)
-    return 1 + np.searchsorted(edges, x, side="right")
+    if w.shape != x.shape or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
+        raise ValueError("weights must be one finite, non-negative number per particle, not all zero")
+    _, at = np.unique(x, return_inverse=True)
+    per_x = np.bincount(at, weights=w)
+    middle = np.cumsum(per_x) - per_x / 2  # the weight before each x and half its own
+    targets = np.arange(1, workers) * per_x.sum() / workers
+    return (1 + np.searchsorted(targets, middle, side="right"))[at]
 
 
 def check(test):
@@ -146,11 +157,33 @@ def _sample():
     _sampler.sample()
 
 
-def run(test, prefix, interval=None, quiet=False):
-    """Run *test* (built from its parameters) to its target under mpy if launched by mpirun with
-    a master and at least one worker, else in this process, the same engines either way; the
-    master (or the single process) writes PREFIX.csv, PREFIX-breaks.csv, PREFIX.png and
-    PREFIX-summary.json. Returns (table, summary) on the master, (None, None) on a worker."""
+def build_in_turn(make):
+    """*make()* on every process, one process after the other: each builds the same scene (mpy
+    sends the master's to the workers), and a lattice's generation peaks at several times the
+    memory its run needs (doc/benchmarks.md), so the processes' peaks do not coincide."""
+    rank, size = processes()
+    if size == 1:
+        return make()
+    from yade import mpy
+    made = None
+    for turn in range(size):
+        if turn == rank:
+            made = make()
+            _trim()  # what the generation freed goes back before the next process builds
+        mpy.comm.barrier()
+    return made
+
+
+def _trim():
+    """Hand the memory freed (interactions taken by the bond engine, erased bodies) back to the system."""
+    import ctypes
+    ctypes.CDLL("libc.so.6").malloc_trim(0)
+
+
+def prepare(test, interval=None):
+    """The engines of *test*'s run under mpy (or in one process): checks, the subdomains
+    (``decompose``), the collider mpy needs for the split, the ``Sampler`` and its PyRunner.
+    Returns (comm or None, each particle's subdomain)."""
     global _sampler
     check(test)
     rank, size = processes()
@@ -160,32 +193,56 @@ def run(test, prefix, interval=None, quiet=False):
     if size > 1:
         from yade import mpy
         comm = mpy.comm
-        workers = size - 1
-        sub = decompose([b.state.pos[0] for b in O.bodies], workers)
+        e = engine()
+        # a particle's work: half of each of its bonds, and its integration, which costs about two bonds
+        ends = np.bincount(np.concatenate([e.id1, e.id2]).astype(int), minlength=len(O.bodies))
+        sub = decompose([b.state.pos[0] for b in O.bodies], size - 1, weights=ends / 2 + 2)
         for b, k in zip(O.bodies, sub):
             b.subdomain = int(k)
         r = min(b.shape.radius for b in O.bodies)
         # mpy finds a subdomain's neighbours by the collider's bounds: within one bond of a slab
         O.engines = O.engines[:1] + [InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.5 * r)] + O.engines[1:]
         mpy.VERBOSE_OUTPUT, mpy.ACCUMULATE_FORCES, mpy.ERASE_REMOTE_MASTER = False, False, True
-    e = engine()
-    e.compactDropped = False  # every process keeps the one-process chunks (ParallelBondEngine.compactDropped)
-    crossing = int(np.count_nonzero(sub[np.asarray(e.id1)] != sub[np.asarray(e.id2)]))  # bonds computed on two sides
+    engine().compactDropped = False  # every process keeps the one-process chunks (ParallelBondEngine.compactDropped)
     _sampler = Sampler(test, interval, comm)
     O.engines = O.engines + [PyRunner(command="import delam.mpi; delam.mpi._sample()", iterPeriod=interval,
                                       label="delamMpiSampler")]
-    steps = int(2 * test.steps) + interval
-    t0 = time.time()
+    return comm, sub
+
+
+def split(comm):
+    """The first step, and with it mpy's split (the master's scene to the workers, each
+    subdomain's copies of its neighbours' particles); then the collider goes (bodies do not
+    migrate) and each process keeps only the bonds it computes
+    (``ParallelBondEngine.keepComputed``, their chunks as before). In one process: the first
+    step. Returns how many bonds this process dropped."""
     if comm is None:
-        O.run(steps, True)
-    else:
-        from yade import mpy
-        mpy.mpirun(1)  # the split: the master's scene to the workers, the subdomains' copies
-        O.engines = [e for e in O.engines if not isinstance(e, InsertionSortCollider)]  # bodies do not migrate
-        for e in O.engines:
-            if isinstance(e, PyRunner) and e.label == "collisionChecker":
-                e.dead = True
-        O.run(steps - 1, True)
+        O.run(1, True)
+        return 0
+    from yade import mpy
+    mpy.mpirun(1)
+    O.engines = [e for e in O.engines if not isinstance(e, InsertionSortCollider)]  # bodies do not migrate
+    for e in O.engines:  # mpy's runners with nothing to do: no collider, no forces sent to the master
+        if isinstance(e, PyRunner) and e.label in ("collisionChecker", "isendRecvForcesRunner", "waitForcesRunner"):
+            e.dead = True
+    dropped = engine().keepComputed()
+    _trim()
+    return dropped
+
+
+def run(test, prefix, interval=None, quiet=False):
+    """Run *test* (built from its parameters) to its target under mpy if launched by mpirun with
+    a master and at least one worker, else in this process, the same engines either way; the
+    master (or the single process) writes PREFIX.csv, PREFIX-breaks.csv, PREFIX.png and
+    PREFIX-summary.json. Returns (table, summary) on the master, (None, None) on a worker."""
+    rank, size = processes()
+    comm, sub = prepare(test, interval)
+    e = engine()
+    crossing = int(np.count_nonzero(sub[np.asarray(e.id1)] != sub[np.asarray(e.id2)]))  # bonds computed on two sides
+    steps = int(2 * test.steps) + _sampler.interval
+    t0 = time.time()
+    split(comm)
+    O.run(steps - 1, True)
     wall = time.time() - t0
     record = breaks.break_record(engine())
     if comm is not None:
