@@ -7,28 +7,29 @@ these measurements give.
 CASE ``paper``: the paper's full-width DCB (L = 180 mm, 10 mm wide, 3 layers per arm,
 seven-bond; default), or ``laminate``: the same lay-up 40 mm wide and as long as a
 1,000,000-particle lattice needs. STEPS steps (default 2000) are timed after the split. RUNS
-(default ``1,2,mpi1,mpi2``): one process with 1 thread (``1``), with 2 threads (``2``), and a
+(default ``1,2,mpi2``): one process with 1 thread (``1``), with 2 threads (``2``), and a
 master with W workers of one thread each (``mpiW``: ``mpirun -np W+1 --oversubscribe``), each a
 child process running this script with ``--child``. Each builds the DCB as
 ``scripts/dcb_mpi.py`` does (``delam.mpi``: the processes build in turn, split, keep their
 bonds) and loads it at the paper's rate.
 
 Prints a table (per process: particles it integrates, copies of its neighbours' particles,
-bonds, ms per step, of which in mpy's exchange of states and its barrier, states received per
-step, resident and peak memory) and the model; writes bench_mpi-CASE.md and bench_mpi-CASE.png
-(time per step measured, and the model's speed-up to 512 processes) in the working directory.
+bonds, ms per step, of which in the exchange of states (waiting for the neighbours included),
+states received per step, resident and peak memory) and the model; writes bench_mpi-CASE.md and bench_mpi-CASE.png
+(time per step measured, and the model's speed-up to 512 processes) and bench_mpi-CASE.json (the
+rows) in the working directory.
 
-The model (needs runs ``1``, ``mpi1`` and ``mpi2``). A step of W workers takes
-t(W) = b t1 / W + t_o + t_c: t1 the one-process, one-thread step; b the imbalance, the slowest
-worker's bonds over the mean; t_o what mpy adds to every step whatever W (its PyRunners and the
-barrier with the master: ``mpi1``'s worker, which has no neighbour, less t1); and t_c the
-exchange of the copies' states. Here t_c is what ``mpi2`` measures beyond b t1 / 2 + t_o (three
-processes on two cores included); for a cluster, t_c = 2 alpha (log2 P + 2) + 2 q s / beta: a
-barrier and two neighbours per slab, q copies per boundary of s = 104 bytes each (pos, vel,
-angVel, ori), at a latency alpha = 2 us and a bandwidth beta = 5 GB/s (assumed: an
-InfiniBand-class network). The master is one of the P processes (W = P - 1). Slabs along x need
-one particle diameter each at least (a bond reaches the next column of particles), which caps W
-for a given length.
+The model (needs runs ``1`` and ``mpi2``). A step of W workers takes t(W) = c t1 / W + t_x:
+t1 the one-process, one-thread step; c what a worker's share of it costs over t1 / W (W times the
+slowest worker's step without its exchange, over t1: the memory it shares with the other
+worker, the subdomain's bookkeeping, its share larger than the mean); and t_x the exchange of the copies'
+states of the slowest worker (the others wait for it), as ``mpi2`` measures it. On a cluster a message
+crosses the network: t_x + 2 alpha + 2 q s / beta + 2 alpha log2(P) / n, two neighbours per slab,
+q copies per boundary of s = 104 bytes each (pos, vel, angVel, ori), and the sum over all
+processes every n = ``interval`` steps (the only collective: there is no barrier per step), at a
+latency alpha = 2 us and a bandwidth beta = 5 GB/s (assumed: an InfiniBand-class network). The
+master is one of the P processes (W = P - 1). Slabs along x need one particle diameter each at
+least (a bond reaches the next column of particles), which caps W for a given length.
 """
 import json
 import math
@@ -69,14 +70,13 @@ def child(case, steps):
     from delam import dcb, mpi
     rank, size = mpi.processes()
     test = mpi.build_in_turn(lambda: dcb.DCB(params(case)))
-    comm, sub = mpi.prepare(test)
+    comm, sub = mpi.prepare(test, quiet=True)
     t0 = time.time()
     mpi.split(comm)
     split = time.time() - t0
     received, neighbours = 0, 0
     if comm is not None:
-        from yade import mpy
-        mpy.statesCommTime = 0.0
+        mpi._exchange.seconds = 0.0
         others = [k for k in O.subD.intersections[rank] if k not in (0, rank)] if rank else []
         received = sum(len(O.subD.mirrorIntersections[k]) for k in others)
         neighbours = len(others)
@@ -85,13 +85,13 @@ def child(case, steps):
     t0 = time.time()
     O.run(steps, True)
     wall = time.time() - t0
-    exchange = (sys.modules["yade.mpy"].statesCommTime if comm is not None else 0.0) / steps
+    exchange = (mpi._exchange.seconds if comm is not None else 0.0) / steps
     rss, hwm = memory()
     row = dict(rank=rank, processes=size, threads=O.numThreads, particles=test.lam.n_particles,
                all_bonds=test.lam.n_bonds, own=own, copies=len(held) - own, bonds=len(mpi.engine()),
                ms_per_step=wall / steps * 1e3, exchange_ms=exchange * 1e3, received=received, neighbours=neighbours,
                split_s=split,
-               rss_mb=rss, peak_mb=hwm, steps=steps)
+               rss_mb=rss, peak_mb=hwm, steps=steps, interval=test.p.interval)
     rows = comm.gather(row, root=0) if comm is not None else [row]
     if rank == 0:
         print("BENCH-ROWS " + json.dumps(rows), flush=True)
@@ -117,23 +117,22 @@ def launch(case, steps, kind):
 
 
 def model(runs, columns):
-    """The model's parameters (module docstring) from the runs '1', 'mpi1' and 'mpi2', and the
-    modelled time per step [s] of P processes on a cluster for the case's lattice."""
+    """The model's parameters (module docstring) from the runs '1' and 'mpi2', and the modelled
+    time per step [s] of P processes on a cluster for the case's lattice."""
     t1 = runs["1"][0]["ms_per_step"] * 1e-3
-    one = [r for r in runs["mpi1"] if r["rank"] > 0][0]
     two = [r for r in runs["mpi2"] if r["rank"] > 0]
-    t_o = max(one["ms_per_step"] * 1e-3 - t1, 0.0)
-    imbalance = max(r["bonds"] for r in two) / np.mean([r["bonds"] for r in two])
+    slowest = max(two, key=lambda r: r["ms_per_step"] - r["exchange_ms"])  # the one the others wait for
     t2 = max(r["ms_per_step"] for r in two) * 1e-3
-    t_c_here = t2 - imbalance * t1 / 2 - t_o
+    t_x = slowest["exchange_ms"] * 1e-3
+    c = len(two) * (slowest["ms_per_step"] - slowest["exchange_ms"]) * 1e-3 / t1
     q = max(r["received"] / max(r["neighbours"], 1) for r in two)  # copies per boundary
-    max_workers = columns
+    interval = runs["1"][0]["interval"]
 
     def step(p):
-        w = min(p - 1, max_workers)
-        return imbalance * t1 / w + t_o + 2 * ALPHA * (math.log2(p) + 2) + 2 * q * STATE_BYTES / BETA
+        w = min(p - 1, columns)
+        return c * t1 / w + t_x + 2 * ALPHA + 2 * q * STATE_BYTES / BETA + 2 * ALPHA * math.log2(p) / interval
 
-    return dict(t1=t1, t_o=t_o, imbalance=imbalance, t2=t2, t_c_here=t_c_here, q=q, max_workers=max_workers), step
+    return dict(t1=t1, t2=t2, t_x=t_x, c=c, q=q, max_workers=columns), step
 
 
 def report(case, steps, rows_by_kind):
@@ -150,22 +149,23 @@ def report(case, steps, rows_by_kind):
                          f"{r['exchange_ms']:.2f} | {r['received']:,} | {r['rss_mb']:.0f} | {r['peak_mb']:.0f} |")
     any_row = next(iter(rows_by_kind.values()))[0]
     lines += ["", f"Lattice: {any_row['particles']:,} particles, {any_row['all_bonds']:,} bonds."]
-    if {"1", "mpi1", "mpi2"} <= set(rows_by_kind):
+    if {"1", "mpi2"} <= set(rows_by_kind):
         p = params(case)
         columns = int(p.length / (p.thickness / (2 * p.layers)))  # particle diameters along the length
         m, step = model(rows_by_kind, columns)
-        lines += ["", f"Model (module docstring), from these runs: t1 = {m['t1'] * 1e3:.2f} ms; t_o = {m['t_o'] * 1e3:.2f} ms "
-                      f"(mpy's fixed cost per step); b = {m['imbalance']:.3f} (2 workers); 2 workers "
-                      f"{m['t2'] * 1e3:.2f} ms, so t_c here = {m['t_c_here'] * 1e3:.2f} ms; q = {m['q']:.0f} copies per "
-                      f"boundary; at most {m['max_workers']} slabs.", "",
-                  "| processes P | workers | modelled ms per step | speed-up over 1 process, 1 thread | t_o share |",
+        lines += ["", f"Model (module docstring), from these runs: t1 = {m['t1'] * 1e3:.2f} ms; 2 workers "
+                      f"{m['t2'] * 1e3:.2f} ms per step, so c = {m['c']:.2f} and t_x = {m['t_x'] * 1e3:.2f} ms; "
+                      f"q = {m['q']:.0f} copies per boundary; at most {m['max_workers']} slabs.", "",
+                  "| processes P | workers | modelled ms per step | speed-up over 1 process, 1 thread | exchange share |",
                   "|---|---|---|---|---|"]
         for procs in (3, 8, 64, 512):
             t = step(procs)
             lines.append(f"| {procs} | {min(procs - 1, m['max_workers'])} | {t * 1e3:.3f} | {m['t1'] / t:.1f} | "
-                         f"{m['t_o'] / t:.0%} |")
+                         f"{1 - m['c'] * m['t1'] / min(procs - 1, m['max_workers']) / t:.0%} |")
         _plot(case, rows_by_kind, m, step)
     text = "\n".join(lines)
+    with open(f"bench_mpi-{case}.json", "w") as f:
+        json.dump(rows_by_kind, f)
     print(text)
     with open(f"bench_mpi-{case}.md", "w") as f:
         f.write(text + "\n")
@@ -201,7 +201,7 @@ else:
     args = sys.argv[1:]
     CASE = args[0] if args else "paper"
     STEPS = int(float(args[1])) if len(args) > 1 else 2000
-    RUNS = args[2].split(",") if len(args) > 2 else ["1", "2", "mpi1", "mpi2"]
+    RUNS = args[2].split(",") if len(args) > 2 else ["1", "2", "mpi2"]
     params(CASE)  # a wrong case fails here, before any run
     bad = [k for k in RUNS if k not in ("1", "2") and not (k.startswith("mpi") and k[3:].isdigit() and int(k[3:]) >= 1)]
     if STEPS < 1 or bad:

@@ -9,7 +9,9 @@ weighing half of each of its bonds and its integration, so that a boundary betwe
 interface once, across their thickness, at the fewest bonds) and ``yade.mpy`` sends the master's scene to the workers. Each worker
 integrates its own particles (NewtonIntegrator skips the others) and holds copies of its
 neighbours' particles within one bond of its slab (the collider's bounds, widened by
-``verletDist``), whose states mpy sends after every step. The ``ParallelBondEngine`` computes
+``verletDist``), whose states come after every step (``Exchange``: the C++ messages of mpy's
+``Subdomain``, as mpy's own exchange, without its barrier of all processes: neighbours keep each
+other in step). The ``ParallelBondEngine`` computes
 each bond of which the process holds both particles and integrates one: a bond across two slabs
 is computed on both sides from the same states with the same arithmetic, so both sides apply
 the same forces and decide its break alike; its energies and its break count on the process of
@@ -97,9 +99,11 @@ class Sampler:
     process adds what its own particles and bonds give, the sums are reduced, and every process
     gets the same row (and pauses at the same step at the target)."""
 
-    def __init__(self, test, interval, comm=None):
+    def __init__(self, test, interval, comm=None, quiet=False, report=20.0):
         self.test, self.interval, self.comm, self.rows, self.own = test, interval, comm, [], None
         self.rank = comm.Get_rank() if comm is not None else 0
+        self.quiet, self.report = quiet or self.rank != 0, report  # the master prints progress every *report* s
+        self.t0 = self.last_report = time.time()
 
     def _owned(self, ids):
         """The particles among *ids* that this process integrates."""
@@ -124,7 +128,7 @@ class Sampler:
         s = self.shares()
         if self.comm is not None:
             from mpi4py import MPI
-            s = self.comm.allreduce(s, op=MPI.SUM)
+            s = _wait(self.comm, lambda out: self.comm.Iallreduce(s, out, op=MPI.SUM), np.empty_like(s))
         t = self.test
         load = t.load_of(s[0], s[1])
         opening = s[2] / s[3] - s[4] / s[5] - t.gap0  # DCB._gap of the summed heights
@@ -132,6 +136,9 @@ class Sampler:
         a1, a2 = t.crack_lengths_of(n1, n2)
         self.rows.append((opening * 1e3, load, a1 * 1e3, a2 * 1e3, n1, n2, s[6], math.nan, math.nan, O.time, O.iter,
                           t.rate))
+        if not self.quiet and time.time() - self.last_report >= self.report:
+            print(runner.progress_line(self.t0, 0.0, opening, t.target, load, a1), flush=True)
+            self.last_report = time.time()
         if opening >= t.target:
             O.pause()
 
@@ -150,6 +157,56 @@ def _kinetic(s):
 def engine():
     """The scene's ``ParallelBondEngine`` (after mpy's split, the process's own copy)."""
     return next(e for e in O.engines if isinstance(e, ParallelBondEngine))
+
+
+def _wait(comm, start, out):
+    """Start a non-blocking collective (*start(out)*) and wait for it: the master, which holds no
+    particle, polls and sleeps (its core goes to a worker's), a worker waits in MPI. Returns *out*."""
+    request = start(out)
+    if comm.Get_rank() == 0:
+        nap = 1e-4
+        while not request.Test():  # waking seldom: on a shared core each wake takes a worker's time
+            time.sleep(nap)
+            nap = min(2 * nap, 1e-2)
+    else:
+        request.Wait()
+    return out
+
+
+class Exchange:
+    """The states of the copies, after every step: each worker sends its particles' states to the
+    neighbours that copy them and takes theirs (``Subdomain``'s own C++ messages, as mpy's
+    ``sendRecvStates``), without mpy's barrier of all processes after it. Neighbours wait for each
+    other's states, which keeps them in step; the master, which needs no state, does nothing and
+    meets the workers at the samples (``Sampler``). Time spent here: ``seconds``."""
+
+    def __init__(self, rank):
+        sd = O.subD
+        near = [k for k in sd.intersections[rank] if k not in (0, rank)] if rank else []
+        self.sources = [k for k in near if len(sd.mirrorIntersections[k])]  # the copies here are theirs
+        self.targets = [k for k in near if len(sd.intersections[k])]  # they copy particles of this one
+        self.seconds = 0.0
+
+    def __call__(self):
+        t0 = time.perf_counter()
+        sd = O.subD
+        for k in self.sources:
+            sd.mpiIrecvStates(k)
+        for k in self.targets:
+            sd.mpiSendStates(k)
+        for k in self.sources:
+            sd.mpiWaitReceived(k)
+            sd.setStateValuesFromBuffer(k)
+        self.seconds += time.perf_counter() - t0
+
+
+#: this process's ``Exchange`` (after the split)
+_exchange = None
+
+
+def _exchange_states():
+    """The PyRunner's call after NewtonIntegrator: this process's ``Exchange``."""
+    _exchange()
 
 
 def _sample():
@@ -180,7 +237,7 @@ def _trim():
     ctypes.CDLL("libc.so.6").malloc_trim(0)
 
 
-def prepare(test, interval=None):
+def prepare(test, interval=None, quiet=False):
     """The engines of *test*'s run under mpy (or in one process): checks, the subdomains
     (``decompose``), the collider mpy needs for the split, the ``Sampler`` and its PyRunner.
     Returns (comm or None, each particle's subdomain)."""
@@ -204,7 +261,7 @@ def prepare(test, interval=None):
         O.engines = O.engines[:1] + [InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.5 * r)] + O.engines[1:]
         mpy.VERBOSE_OUTPUT, mpy.ACCUMULATE_FORCES, mpy.ERASE_REMOTE_MASTER = False, False, True
     engine().compactDropped = False  # every process keeps the one-process chunks (ParallelBondEngine.compactDropped)
-    _sampler = Sampler(test, interval, comm)
+    _sampler = Sampler(test, interval, comm, quiet)
     O.engines = O.engines + [PyRunner(command="import delam.mpi; delam.mpi._sample()", iterPeriod=interval,
                                       label="delamMpiSampler")]
     return comm, sub
@@ -219,12 +276,16 @@ def split(comm):
     if comm is None:
         O.run(1, True)
         return 0
+    global _exchange
     from yade import mpy
     mpy.mpirun(1)
     O.engines = [e for e in O.engines if not isinstance(e, InsertionSortCollider)]  # bodies do not migrate
-    for e in O.engines:  # mpy's runners with nothing to do: no collider, no forces sent to the master
+    _exchange = Exchange(comm.Get_rank())
+    for e in O.engines:  # mpy's runners with nothing to do (no collider, no forces to the master), and its exchange ours
         if isinstance(e, PyRunner) and e.label in ("collisionChecker", "isendRecvForcesRunner", "waitForcesRunner"):
             e.dead = True
+        if isinstance(e, PyRunner) and e.label == "sendRecvStatesRunner":
+            e.command = "import delam.mpi; delam.mpi._exchange_states()"
     dropped = engine().keepComputed()
     _trim()
     return dropped
@@ -236,7 +297,7 @@ def run(test, prefix, interval=None, quiet=False):
     master (or the single process) writes PREFIX.csv, PREFIX-breaks.csv, PREFIX.png and
     PREFIX-summary.json. Returns (table, summary) on the master, (None, None) on a worker."""
     rank, size = processes()
-    comm, sub = prepare(test, interval)
+    comm, sub = prepare(test, interval, quiet)
     e = engine()
     crossing = int(np.count_nonzero(sub[np.asarray(e.id1)] != sub[np.asarray(e.id2)]))  # bonds computed on two sides
     steps = int(2 * test.steps) + _sampler.interval

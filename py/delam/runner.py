@@ -22,6 +22,15 @@ COLUMNS = [("displacement", "mm"), ("load", "N"), ("crack_primary", "mm"), ("cra
            ("fracture", "J"), ("time", "s"), ("iter", "-"), ("rate", "m/s")]
 
 
+def progress_line(t0, frac0, displacement, target, load, crack):
+    """A run's progress: the fraction of its *target* [m] reached by *displacement* [m], *load*
+    [N], *crack* [m], and the time left at the pace since *t0* [s] (when it was at *frac0*)."""
+    frac = max(displacement / target, 1e-9)
+    eta = (time.time() - t0) * (1 - frac) / max(frac - frac0, 1e-9)
+    return (f"  {100 * frac:5.1f}%  displacement {displacement * 1e3:6.2f} mm  load {load:7.2f} N  "
+            f"crack {crack * 1e3:6.1f} mm  ETA {eta:5.0f} s")
+
+
 class Recorder:
     """Samples the test every *interval* steps (a PyRunner) and prints progress every *report* s."""
 
@@ -49,10 +58,7 @@ class Recorder:
                           getattr(t, "rate", math.nan)))
         now = time.time()
         if not self.quiet and now - self.last_report >= self.report:
-            frac = max(t.displacement() / t.target, 1e-9)
-            eta = (now - self.t0) * (1 - frac) / max(frac - self.frac0, 1e-9)
-            print(f"  {100 * frac:5.1f}%  displacement {t.displacement() * 1e3:6.2f} mm  load {t.load():7.2f} N  "
-                  f"crack {a1 * 1e3:6.1f} mm  ETA {eta:5.0f} s", flush=True)
+            print(progress_line(self.t0, self.frac0, t.displacement(), t.target, t.load(), a1), flush=True)
             self.last_report = now
         for hook in self.hooks:
             hook()
