@@ -41,6 +41,9 @@ def test_master_and_two_workers_give_the_serial_runs_breaks_and_curve(tmp_path):
     curve, rec, s = _run(tmp_path, 3)
     assert s["processes"] == 3 and serial["processes"] == 1
     assert len(serial_breaks["iter"]) > 20 and s["crossing_breaks"] > 0
+    # each process holds its share: none on the master, the bonds across the boundary on both workers
+    assert s["bonds_held"][0] == 0 and sum(s["bonds_held"]) == s["bonds"] + s["crossing_bonds"]
+    assert serial["bonds_held"] == [serial["bonds"]]
     for key in ("iter", "ids", "role"):
         assert np.array_equal(rec[key], serial_breaks[key]), key
     for key in ("GI", "GII", "energy", "pos"):

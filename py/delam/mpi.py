@@ -50,11 +50,19 @@ from delam import breaks, report, runner
 _sampler = None
 
 
+#: set in the environment of a process started by an MPI launcher: OpenMPI's mpirun, a PMI or
+#: PMIx launcher (Slurm's srun --mpi=pmi2 or --mpi=pmix)
+LAUNCHED = ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK")
+
+
 def processes():
-    """(rank, number of processes) of this process: (0, 1) unless launched by mpirun."""
+    """(rank, number of processes) of this process: (0, 1) unless started by an MPI launcher
+    (``LAUNCHED``) with more than one process."""
     import os
-    size = int(os.environ.get("OMPI_COMM_WORLD_SIZE", os.environ.get("PMI_SIZE", "1")))
-    if size == 1:
+    if not any(k in os.environ for k in LAUNCHED):
+        return 0, 1
+    from mpi4py import MPI
+    if MPI.COMM_WORLD.Get_size() == 1:
         return 0, 1
     from yade import mpy
     return mpy.rank, mpy.numThreads
@@ -303,10 +311,12 @@ def run(test, prefix, interval=None, quiet=False):
     steps = int(2 * test.steps) + _sampler.interval
     t0 = time.time()
     split(comm)
+    held = [len(engine().id1)]  # the bonds this process keeps (keepComputed)
     O.run(steps - 1, True)
     wall = time.time() - t0
     record = breaks.break_record(engine())
     if comm is not None:
+        held = comm.gather(held[0], root=0)
         parts = comm.gather(record, root=0)
         if rank != 0:
             return None, None
@@ -318,7 +328,8 @@ def run(test, prefix, interval=None, quiet=False):
     ids = record["ids"]
     s = dict(report.against_cbt(test, table[:, 0], report.smoothed(table[:, 1])), wall=wall, steps=O.iter,
              processes=size, particles=test.lam.n_particles, bonds=test.lam.n_bonds, breaks=int(len(ids)),
-             crossing_bonds=crossing, crossing_breaks=int(np.count_nonzero(sub[ids[:, 0]] != sub[ids[:, 1]])))
+             crossing_bonds=crossing, crossing_breaks=int(np.count_nonzero(sub[ids[:, 0]] != sub[ids[:, 1]])),
+             bonds_held=held)
     runner.write_summary(s, prefix + "-summary.json")
     if not quiet:
         print(f"{test.name} under MPI ({size} processes): peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
