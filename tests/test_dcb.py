@@ -161,3 +161,14 @@ def test_slow_down_switches_the_rate_at_its_displacement():
         dcb.DCB(dcb.params("fast", slow_from=1e-3, slow_rate=0.0))
     with pytest.raises(ValueError, match="slow_rate"):
         dcb.DCB(dcb.params("fast", slow_rate=0.1))
+
+
+def test_a_slice_too_narrow_for_its_arms_is_warned_about():
+    """A 2-row slice of 6 layers is a third of an arm's thickness wide: its arms buckled sideways
+    in DEM. The warning names the remedy; a 2-row slice of 3 layers (two thirds) passes quietly."""
+    import warnings
+    with pytest.warns(UserWarning, match="buckle sideways.*model_rows"):
+        dcb.check_params(dcb.params("paper", layers=6, model_rows=2))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        dcb.check_params(dcb.params("paper", layers=3, model_rows=2))

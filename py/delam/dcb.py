@@ -121,6 +121,11 @@ def model_width(p):
     return p.model_width or p.width
 
 
+#: A slice narrower than this fraction of an arm's thickness is warned about: a 2-row slice of 6
+#: layers (width a third of the arm's thickness) buckled sideways in DEM (doc/results.md).
+SLENDER_SLICE = 0.5
+
+
 def check_params(p):
     """Raise ValueError naming the first DCBParams field (or subclass field) that cannot work."""
     from delam.calibration import check_positive
@@ -139,6 +144,11 @@ def check_params(p):
     if model_width(p) > p.width * (1 + 1e-9):
         raise ValueError(f"the slice ({'model_rows' if p.model_rows else 'model_width'}: {model_width(p)} m) "
                          f"must not exceed width ({p.width} m)")
+    if model_width(p) < SLENDER_SLICE * p.thickness / 2:
+        import warnings
+        warnings.warn(f"the slice ({model_width(p) * 1e3:.2f} mm wide) is narrower than {SLENDER_SLICE} of an arm's "
+                      f"thickness ({p.thickness / 2 * 1e3:.2f} mm): its arms can buckle sideways, which the specimen "
+                      f"does not (doc/results.md, 'Convergence'); give more model_rows", stacklevel=3)
     if p.slow_from is not None:
         check_positive("slow_from", p.slow_from)
         check_positive("slow_rate", p.slow_rate)
