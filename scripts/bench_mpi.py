@@ -72,7 +72,7 @@ def child(case, steps):
     test = mpi.build_in_turn(lambda: dcb.DCB(params(case)))
     comm, sub = mpi.prepare(test, quiet=True)
     t0 = time.time()
-    mpi.split(comm)
+    mpi.split(comm, test)
     split = time.time() - t0
     received, neighbours = 0, 0
     if comm is not None:

@@ -275,12 +275,14 @@ def prepare(test, interval=None, quiet=False):
     return comm, sub
 
 
-def split(comm):
+def split(comm, test=None):
     """The first step, and with it mpy's split (the master's scene to the workers, each
     subdomain's copies of its neighbours' particles); then the collider goes (bodies do not
     migrate) and each process keeps only the bonds it computes
     (``ParallelBondEngine.keepComputed``, their chunks as before). In one process: the first
-    step. Returns how many bonds this process dropped."""
+    step. *test*: pointed at the new scene's bond engine (a worker's scene is the master's, sent
+    at the split), so that the one it built and all its bonds are freed. Returns how many bonds
+    this process dropped."""
     if comm is None:
         O.run(1, True)
         return 0
@@ -294,6 +296,8 @@ def split(comm):
             e.dead = True
         if isinstance(e, PyRunner) and e.label == "sendRecvStatesRunner":
             e.command = "import delam.mpi; delam.mpi._exchange_states()"
+    if test is not None:
+        test.engine = engine()
     dropped = engine().keepComputed()
     _trim()
     return dropped
@@ -310,7 +314,7 @@ def run(test, prefix, interval=None, quiet=False):
     crossing = int(np.count_nonzero(sub[np.asarray(e.id1)] != sub[np.asarray(e.id2)]))  # bonds computed on two sides
     steps = int(2 * test.steps) + _sampler.interval
     t0 = time.time()
-    split(comm)
+    split(comm, test)
     held = [len(engine().id1)]  # the bonds this process keeps (keepComputed)
     O.run(steps - 1, True)
     wall = time.time() - t0
