@@ -444,7 +444,7 @@ template <class Keep> void ParallelBondEngine::keepOnly(Keep keep)
 	size_t            out = 0;
 	std::vector<long> ends;
 	for (size_t b = 0, c = 0; b < id1.size(); b++) {
-		for (; not chunkEnds.empty() and c < chunkEnds.size() and size_t(chunkEnds[c]) <= b; c++)
+		for (; c < chunkEnds.size() and size_t(chunkEnds[c]) <= b; c++)
 			ends.push_back(long(out));
 		if (not keep(b)) continue;
 		id1[out]                = id1[b];

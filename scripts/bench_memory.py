@@ -11,13 +11,12 @@ bench_memory.md in the working directory. The engine's bytes per bond are counte
 arrays; a particle's are what is resident beyond them and the interpreter, per particle, once
 the interactions the engine took over are freed and handed back (malloc_trim).
 """
-import ctypes
 import sys
 import time
 
 from yade import O
 
-from delam import engines, packing
+from delam import engines, packing, runner
 from delam.packing import Interface
 
 PARTICLES = int(float(sys.argv[1])) if len(sys.argv) > 1 else 1_000_000
@@ -30,12 +29,6 @@ D, WIDTH = 0.54e-3, 40e-3
 ENGINE_BYTES_PER_BOND = 4 * 4 + 3 * 8 + 3 * 24 + 32 + 2 * 4
 
 
-def memory():
-    """(resident now, peak resident) [MB] of this process."""
-    fields = dict(line.split(":", 1) for line in open("/proc/self/status") if line.startswith(("VmRSS", "VmHWM")))
-    return tuple(int(fields[k].split()[0]) / 1024 for k in ("VmRSS", "VmHWM"))
-
-
 class Stages(list):
     """The table's rows, each printed as it is measured (the run takes minutes at full size)."""
 
@@ -44,17 +37,17 @@ class Stages(list):
         print(f"  {row[0]}: resident {row[1]:.0f} MB, peak {row[2]:.0f} MB, {row[3]:.1f} s", flush=True)
 
 
-rows = Stages([("start (YADE and the plugin loaded)", *memory(), 0.0)])
+rows = Stages([("start (YADE and the plugin loaded)", *runner.resident_memory(), 0.0)])
 t0 = time.time()
 nx, ny = packing.grid_size(1.0, WIDTH, D)
 length = PARTICLES / (6 * ny) * D  # 2 arms x 3 layers x ny rows x nx particles
 lam = packing.generate(length=length, width=WIDTH, arm_thickness=3 * D, layers=3, a0=0.2 * length,
                        interface=Interface(model="seven-bond"), groups={"load": (0, D / 2, "upper")})
-rows.append((f"generated: {lam.n_particles} particles, {lam.n_bonds} bonds as interactions", *memory(), time.time() - t0))
+rows.append((f"generated: {lam.n_particles} particles, {lam.n_bonds} bonds as interactions", *runner.resident_memory(), time.time() - t0))
 t0 = time.time()
 engine = engines.install(lam.loop, damping=0.1, bond_engine=True, roles=list(lam.roles.values()))
-ctypes.CDLL("libc.so.6").malloc_trim(0)  # give the freed interactions back, so that the resident memory is what lives
-rows.append((f"bonds adopted by ParallelBondEngine ({len(engine)})", *memory(), time.time() - t0))
+runner.trim_memory()  # the freed interactions given back, so that the resident memory is what lives
+rows.append((f"bonds adopted by ParallelBondEngine ({len(engine)})", *runner.resident_memory(), time.time() - t0))
 for i in lam.groups["load"]:
     O.bodies[int(i)].state.blockedDOFs = "xyzXYZ"
     O.bodies[int(i)].state.vel = (0, 0, 1.0)
@@ -62,7 +55,7 @@ O.dt = packing.stable_dt(lam)
 t0 = time.time()
 O.run(STEPS, True)
 wall = time.time() - t0
-rows.append((f"after {STEPS} steps ({wall / STEPS * 1e3:.0f} ms per step, {O.numThreads} threads)", *memory(), wall))
+rows.append((f"after {STEPS} steps ({wall / STEPS * 1e3:.0f} ms per step, {O.numThreads} threads)", *runner.resident_memory(), wall))
 
 now, peak = rows[-1][1], rows[-1][2]
 per_particle = (now - rows[0][1]) * 2 ** 20 / lam.n_particles - ENGINE_BYTES_PER_BOND * lam.n_bonds / lam.n_particles

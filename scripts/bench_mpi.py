@@ -58,16 +58,10 @@ def params(case):
     raise ValueError(f"CASE must be 'paper' or 'laminate', got {case!r}")
 
 
-def memory():
-    """(resident now, peak resident) [MB] of this process."""
-    fields = dict(line.split(":", 1) for line in open("/proc/self/status") if line.startswith(("VmRSS", "VmHWM")))
-    return tuple(int(fields[k].split()[0]) / 1024 for k in ("VmRSS", "VmHWM"))
-
-
 def child(case, steps):
     """One run (this process one of mpirun's, or alone): its rows, printed by the master."""
     from yade import O
-    from delam import dcb, mpi
+    from delam import dcb, mpi, runner
     rank, size = mpi.processes()
     test = mpi.build_in_turn(lambda: dcb.DCB(params(case)))
     comm, sub = mpi.prepare(test, quiet=True)
@@ -75,18 +69,17 @@ def child(case, steps):
     mpi.split(comm, test)
     split = time.time() - t0
     received, neighbours = 0, 0
-    if comm is not None:
+    if comm is not None:  # the neighbours whose copies this process takes (delam.mpi.Exchange)
         mpi._exchange.seconds = 0.0
-        others = [k for k in O.subD.intersections[rank] if k not in (0, rank)] if rank else []
-        received = sum(len(O.subD.mirrorIntersections[k]) for k in others)
-        neighbours = len(others)
+        received = sum(len(O.subD.mirrorIntersections[k]) for k in mpi._exchange.sources)
+        neighbours = len(mpi._exchange.sources)
     held = [b for b in O.bodies if b is not None and not b.isSubdomain]
-    own = sum(1 for b in held if b.subdomain == (rank if comm is not None else b.subdomain))
+    own = len(held) if comm is None else sum(1 for b in held if b.subdomain == rank)
     t0 = time.time()
     O.run(steps, True)
     wall = time.time() - t0
     exchange = (mpi._exchange.seconds if comm is not None else 0.0) / steps
-    rss, hwm = memory()
+    rss, hwm = runner.resident_memory()
     row = dict(rank=rank, processes=size, threads=O.numThreads, particles=test.lam.n_particles,
                all_bonds=test.lam.n_bonds, own=own, copies=len(held) - own, bonds=len(mpi.engine()),
                ms_per_step=wall / steps * 1e3, exchange_ms=exchange * 1e3, received=received, neighbours=neighbours,

@@ -234,15 +234,9 @@ def build_in_turn(make):
     for turn in range(size):
         if turn == rank:
             made = make()
-            _trim()  # what the generation freed goes back before the next process builds
+            runner.trim_memory()  # what the generation freed goes back before the next process builds
         mpy.comm.barrier()
     return made
-
-
-def _trim():
-    """Hand the memory freed (interactions taken by the bond engine, erased bodies) back to the system."""
-    import ctypes
-    ctypes.CDLL("libc.so.6").malloc_trim(0)
 
 
 def prepare(test, interval=None, quiet=False):
@@ -299,7 +293,7 @@ def split(comm, test=None):
     if test is not None:
         test.engine = engine()
     dropped = engine().keepComputed()
-    _trim()
+    runner.trim_memory()
     return dropped
 
 

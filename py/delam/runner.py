@@ -22,6 +22,20 @@ COLUMNS = [("displacement", "mm"), ("load", "N"), ("crack_primary", "mm"), ("cra
            ("fracture", "J"), ("time", "s"), ("iter", "-"), ("rate", "m/s")]
 
 
+def resident_memory():
+    """(resident now, peak resident) [MB] of this process, from /proc/self/status (VmRSS, VmHWM)."""
+    with open("/proc/self/status") as f:
+        fields = dict(line.split(":", 1) for line in f if line.startswith(("VmRSS", "VmHWM")))
+    return tuple(int(fields[k].split()[0]) / 1024 for k in ("VmRSS", "VmHWM"))
+
+
+def trim_memory():
+    """Hand the memory freed (interactions the bond engine took over, erased bodies) back to the
+    system (glibc's malloc_trim), so that the resident memory is what lives."""
+    import ctypes
+    ctypes.CDLL("libc.so.6").malloc_trim(0)
+
+
 def progress_line(t0, frac0, displacement, target, load, crack):
     """A run's progress: the fraction of its *target* [m] reached by *displacement* [m], *load*
     [N], *crack* [m], and the time left at the pace since *t0* [s] (when it was at *frac0*)."""
