@@ -253,7 +253,8 @@ def prepare(test, interval=None, quiet=False):
         from yade import mpy
         comm = mpy.comm
         e = engine()
-        # a particle's work: half of each of its bonds, and its integration, which costs about two bonds
+        # a particle's work: half of each of its bonds, and its integration, weighed as two bonds (from the
+        # engine's and NewtonIntegrator's shares of a step, doc/benchmarks.md)
         ends = np.bincount(np.concatenate([e.id1, e.id2]).astype(int), minlength=len(O.bodies))
         sub = decompose([b.state.pos[0] for b in O.bodies], size - 1, weights=ends / 2 + 2)
         for b, k in zip(O.bodies, sub):
