@@ -10,7 +10,7 @@ seven-bond; default), or ``laminate``: the same lay-up 40 mm wide and as long as
 (default ``1,2,mpi2``): one process with 1 thread (``1``), with 2 threads (``2``), and a
 master with W workers of one thread each (``mpiW``: ``mpirun -np W+1 --oversubscribe``), each a
 child process running this script with ``--child``. Each builds the DCB as
-``scripts/dcb_mpi.py`` does (``delam.mpi``: the processes build in turn, split, keep their
+``scripts/run_mpi.py`` does (``delam.mpi``: the processes build in turn, split, keep their
 bonds) and loads it at the paper's rate.
 
 Prints a table (per process: particles it integrates, copies of its neighbours' particles,

@@ -384,9 +384,20 @@ class DCB:
     def _theory(self, corrected):
         return dcb_theory(self.p, corrected)
 
+    @property
+    def load_lines(self):
+        """The two lines of particles [ids] whose forces and heights give the load and the
+        load-point displacement (``load_of``, ``gap_of``): the upper and the lower load line."""
+        return self.upper, self.lower
+
     def _gap(self):
-        z = lambda ids: np.mean([O.bodies[i].state.pos[2] for i in ids])
-        return z(self.upper) - z(self.lower)
+        (a, b), z = self.load_lines, lambda ids: sum(O.bodies[i].state.pos[2] for i in ids)
+        return self.gap_of(z(a), len(a), z(b), len(b))
+
+    def gap_of(self, z_upper, n_upper, z_lower, n_lower):
+        """The load points' separation [m] from the heights z [m] summed over the *n_upper* particles
+        of the upper and the *n_lower* of the lower load line: their mean heights' difference."""
+        return z_upper / n_upper - z_lower / n_lower
 
     # --- measurements ------------------------------------------------------------------------
     def displacement(self):
@@ -395,7 +406,8 @@ class DCB:
 
     def load(self):
         """Force pulling the arms apart [N], for the specimen's width."""
-        return self.load_of(sum(O.forces.f(i)[2] for i in self.upper), sum(O.forces.f(i)[2] for i in self.lower))
+        a, b = self.load_lines
+        return self.load_of(sum(O.forces.f(i)[2] for i in a), sum(O.forces.f(i)[2] for i in b))
 
     def load_of(self, upper, lower):
         """``load`` from the z forces [N] summed over the upper and the lower load line (of the

@@ -23,7 +23,6 @@ own compliance, at the mode ratio of its broken primary bonds.
 import math
 from dataclasses import dataclass, replace
 
-import numpy as np
 from yade import O
 from yade.wrapper import Bo1_Sphere_Aabb, InsertionSortCollider
 
@@ -129,12 +128,16 @@ class ELS(dcb.DCB):
         """Load [N] along the loading direction from the nodal forces *f* [N], for the specimen's width."""
         return self.direction * sum(f[6 * i + 2] for i in self.loaded) * self.scale
 
-    def _gap(self):
-        return self.direction * np.mean([O.bodies[i].state.pos[2] for i in self.loaded])
+    def gap_of(self, z_upper, n_upper, z_lower, n_lower):
+        """The loaded particles' mean height along the loading direction [m] from the heights z [m]
+        summed over the upper and the lower load line (the lower only if loaded)."""
+        low = "lower" in self.loaded_arms
+        return self.direction * (z_upper + (z_lower if low else 0.0)) / (n_upper + (n_lower if low else 0))
 
-    def load(self):
-        """Force on the loaded particles along the loading direction [N], for the specimen's width."""
-        return -self.direction * sum(O.forces.f(i)[2] for i in self.loaded) * self.scale
+    def load_of(self, upper, lower):
+        """Force on the loaded particles along the loading direction [N], for the specimen's width,
+        from the z forces [N] summed over the upper and the lower load line (the lower only if loaded)."""
+        return -self.direction * (upper + (lower if "lower" in self.loaded_arms else 0.0)) * self.scale
 
     def geometric_stiffening(self, deflection):
         """Load over linear beam theory's at the load-point *deflection* [m] by the elastica of

@@ -29,7 +29,6 @@ specimen 25.4 mm wide, 2h = 3.12 mm, on a half-span L = 51 mm with a0 = 34 mm fr
 import math
 from dataclasses import dataclass, replace
 
-import numpy as np
 from yade import O
 
 from delam import dcb, els, engines, enf, lefm
@@ -157,16 +156,24 @@ class MMB(enf.ENF):
         base = self.rate / (self.w_h ** 2 + self.w_s ** 2)
         up, down = base * self.w_h + self.q_dot * self.w_s, base * self.w_s - self.q_dot * self.w_h
         for ids, vz in ((self.upper, up), (self.saddle, -down)):
-            for i in ids:
-                s = O.bodies[i].state
-                v = s.vel
-                s.vel = (v[0], v[1], vz)
+            for b in (O.bodies[i] for i in ids):
+                if b is None:
+                    continue  # under MPI: on another worker
+                v = b.state.vel
+                b.state.vel = (v[0], v[1], vz)
+
+    def forces_z(self, ids):
+        """The z forces [N] on the particles *ids* this step, synced (the controller runs before
+        NewtonIntegrator has summed the threads' forces); under MPI ``delam.mpi`` replaces it by
+        the same list gathered from the processes that hold them."""
+        f = O.forces
+        return [f.f(i, True)[2] for i in ids]
 
     def _lever_forces(self):
         """(T_h, T_s) [N, the model's width]: the lever's pull up on the hinge and push down on the
         saddle, the opposites of the specimen's forces on those particles."""
-        f = O.forces  # synced: the controller runs before NewtonIntegrator has summed the threads' forces
-        return -sum(f.f(i, True)[2] for i in self.upper), sum(f.f(i, True)[2] for i in self.saddle)
+        fz = self.forces_z(self.loaded)
+        return -sum(fz[:len(self.upper)]), sum(fz[len(self.upper):])
 
     def lever_step(self):
         """One step of the lever's free rotation (the controller): the generalised force of the
@@ -194,15 +201,25 @@ class MMB(enf.ENF):
         """Ids of the particles the lever moves: the upper hinge and the saddle."""
         return self.upper + self.saddle
 
-    def _gap(self):
-        z = lambda ids: np.mean([O.bodies[i].state.pos[2] for i in ids])
-        return self.w_h * z(self.upper) - self.w_s * z(self.saddle)
+    @property
+    def load_lines(self):
+        """The upper hinge's and the saddle's particle ids (``DCB.load_lines``)."""
+        return self.upper, self.saddle
+
+    def gap_of(self, z_upper, n_upper, z_saddle, n_saddle):
+        """The lever's load-point travel [m] from the heights z [m] summed over the hinge's
+        *n_upper* and the saddle's *n_saddle* particles: w_h z_h - w_s z_s of their means."""
+        return self.w_h * (z_upper / n_upper) - self.w_s * (z_saddle / n_saddle)
 
     def load(self):
         """Load P [N] at the lever's load point, for the specimen's width: the generalised force of
         its travel, (w_h T_h + w_s T_s) / (w_h^2 + w_s^2) (P c/L on the hinge and P (c+L)/L on
         the saddle in equilibrium)."""
         return self._load_point_force(*self._lever_forces())
+
+    def load_of(self, upper, saddle):
+        """``load`` from the z forces [N] summed over the hinge and over the saddle (of the model's width)."""
+        return self._load_point_force(-upper, saddle)
 
     def _load_point_force(self, t_h, t_s):
         """P [N, the specimen's width] from the lever's forces on the hinge and the saddle [N]."""

@@ -27,13 +27,17 @@ the kinetic energy (``Sampler``), and at the end the master gathers the break re
 PREFIX.csv, PREFIX-breaks.csv, PREFIX.png and PREFIX-summary.json.
 
 Bodies do not migrate. The lattice's particles move along x by a small fraction of the slab
-(the arms bend in z), bonds are never made during a run and the DCB's crack faces open, so the
-slabs and their copies are fixed at the split: the collider that mpy needs for the subdomains'
-bounds is removed after it, and no contact between particles is ever created (the
-InteractionLoop is left out; every bond is the engine's). Refused, with a ValueError: tests with
-crack faces that touch (their own collider: ELS, FRMM, ENF, MMB), the loading controller and the
-quasi-static checks (both need the whole lattice in one process), and bonds left as
-interactions.
+(the arms bend in z), bonds are never made during a run and new contacts arise only among the
+crack faces' contact zone (``contact_zone``: the particles an ELS, FRMM or ENF collider sees),
+so the slabs and their copies are fixed at the split: the collider that mpy needs for the
+subdomains' bounds is removed after it. The contact zone lies in one slab (``decompose``'s
+*together*), and the worker that holds it runs the test's collider and the InteractionLoop (its
+contacts and the bonds left to the law) from the second step as the one process does; the DCB
+has no InteractionLoop at all (every bond is the engine's). The MMB's lever (a controller)
+reads the forces on particles of several workers: they are summed among the workers
+(``GatheredForces``). Refused, with a ValueError: controllers that read forces otherwise (no
+``forces_z``), the loading controller and the quasi-static checks (both need the whole lattice
+in one process), and bonds left as interactions outside the contact zone.
 """
 import json
 import math
@@ -68,10 +72,12 @@ def processes():
     return mpy.rank, mpy.numThreads
 
 
-def decompose(x, workers, weights=None):
+def decompose(x, workers, weights=None, together=None):
     """Subdomain (1 .. *workers*) of each particle from its x [m]: *workers* slabs along x of
     equal total *weights* (each particle's work, e.g. its bonds; None: 1 each, equal counts),
-    particles at one x in one slab."""
+    particles at one x in one slab. *together*: (x_lo, x_hi) [m], a range no boundary may cut
+    (the crack faces' contact zone): a slab that would end inside it ends past it instead and the
+    particles beyond are shared out again among the slabs left."""
     x = np.asarray(x, float)
     w = np.ones_like(x) if weights is None else np.asarray(weights, float)
     if workers < 1:
@@ -80,26 +86,52 @@ def decompose(x, workers, weights=None):
         raise ValueError(f"{len(x)} particles cannot make {workers} subdomains")
     if w.shape != x.shape or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
         raise ValueError("weights must be one finite, non-negative number per particle, not all zero")
-    _, at = np.unique(x, return_inverse=True)
-    per_x = np.bincount(at, weights=w)
+    xs, at = np.unique(x, return_inverse=True)
+    per_x, count = np.bincount(at, weights=w), np.bincount(at)
+    slab = _slabs(per_x, workers)
+    if together is not None:
+        inside = (xs >= together[0]) & (xs <= together[1])
+        if inside.any() and slab[inside][0] != slab[inside][-1]:
+            k, head = slab[inside][0], xs <= together[1]
+            slab[head] = np.minimum(slab[head], k)
+            if count[~head].sum() < 2 * (workers - k):
+                raise ValueError(f"x in [{together[0]:.6g}, {together[1]:.6g}] m must lie in one subdomain, which "
+                                 f"leaves too few particles for {workers} subdomains: use fewer processes")
+            slab[~head] = k + _slabs(per_x[~head], workers - k)
+    return slab[at]
+
+
+def _slabs(per_x, workers):
+    """Slab (1 .. *workers*) of each x of the weights *per_x* (in x order): equal total weights."""
     middle = np.cumsum(per_x) - per_x / 2  # the weight before each x and half its own
     targets = np.arange(1, workers) * per_x.sum() / workers
-    return (1 + np.searchsorted(targets, middle, side="right"))[at]
+    return 1 + np.searchsorted(targets, middle, side="right")
 
 
 def check(test):
     """Raise ValueError if *test* cannot run under mpy (module docstring): its parameter named."""
     p = test.p
-    if getattr(test, "collider", None) is not None:
-        raise ValueError(f"{test.name}: crack faces that touch (a collider) are not supported under MPI; the DCB's open")
     if getattr(p, "control", False):
         raise ValueError("control must be False under MPI: the loading controller needs the whole lattice in one process")
     if test.engine is None:
         raise ValueError("fast_bonds must be True under MPI: the bonds must be the ParallelBondEngine's")
-    if any(i.isReal for i in O.interactions):
-        raise ValueError("every bond must be the ParallelBondEngine's under MPI (real interactions remain)")
-    if test.runners or test.controllers:
+    zone = set(contact_zone(test))
+    if any(i.isReal and not (i.id1 in zone and i.id2 in zone) for i in O.interactions):
+        raise ValueError("every bond must be the ParallelBondEngine's under MPI (real interactions remain "
+                         "outside the crack faces' contact zone)")
+    if test.controllers and not hasattr(test, "forces_z"):
+        raise ValueError(f"{test.name}: its controllers ({', '.join(c.label for c in test.controllers)}) read "
+                         "forces without forces_z, which MPI needs to gather them")
+    if test.runners:
         raise ValueError(f"{test.name}: its PyRunners (vtk, slow_from) are not supported under MPI")
+
+
+def contact_zone(test):
+    """Ids of the particles the crack faces' collider sees (bounded: ``DCB._contact_detection``),
+    none if the test has no collider (the DCB)."""
+    if getattr(test, "collider", None) is None:
+        return []
+    return [b.id for b in O.bodies if b is not None and b.bounded and not b.isSubdomain]
 
 
 class Sampler:
@@ -118,11 +150,12 @@ class Sampler:
         return [i for i in ids if O.bodies[i] is not None and O.bodies[i].subdomain == self.rank]
 
     def shares(self):
-        """This process's share: force on and height of the upper and lower load lines, their
+        """This process's share: force on and height of the two load lines (``DCB.load_lines``), their
         counts, kinetic energy of its particles, broken primary and softening bonds it counts."""
         if self.own is None:  # after the split: the particles this process integrates
             t = self.test
-            self.own = (self._owned(t.upper), self._owned(t.lower),
+            a, b = t.load_lines
+            self.own = (self._owned(a), self._owned(b),
                         [b.id for b in O.bodies if b is not None and b.subdomain == self.rank and not b.isSubdomain])
         up, low, mine = self.own
         fz = lambda ids: sum(O.forces.f(i)[2] for i in ids)
@@ -139,7 +172,7 @@ class Sampler:
             s = _wait(self.comm, lambda out: self.comm.Iallreduce(s, out, op=MPI.SUM), np.empty_like(s))
         t = self.test
         load = t.load_of(s[0], s[1])
-        opening = s[2] / s[3] - s[4] / s[5] - t.gap0  # DCB._gap of the summed heights
+        opening = t.gap_of(s[2], s[3], s[4], s[5]) - t.gap0  # DCB._gap of the summed heights
         n1, n2 = s[7], s[8]
         a1, a2 = t.crack_lengths_of(n1, n2)
         self.rows.append((opening * 1e3, load, a1 * 1e3, a2 * 1e3, n1, n2, s[6], math.nan, math.nan, O.time, O.iter,
@@ -208,6 +241,28 @@ class Exchange:
         self.seconds += time.perf_counter() - t0
 
 
+class GatheredForces:
+    """A test's ``forces_z`` under MPI, for its controllers (the MMB's lever): the z forces [N]
+    on the particles *ids*, each taken on the worker that integrates it and summed among the
+    workers (*comm*, the master left out) with zeros from the others, which is exact: every
+    worker gets the one-process list and sums it in the same order."""
+
+    def __init__(self, comm, rank, ids):
+        self.comm, self.ids = comm, list(ids)
+        self.own = [k for k, i in enumerate(self.ids) if O.bodies[i] is not None and O.bodies[i].subdomain == rank]
+        self.mine, self.all = np.zeros(len(self.ids)), np.zeros(len(self.ids))
+
+    def __call__(self, ids):
+        if len(ids) != len(self.ids) or list(ids) != self.ids:
+            raise ValueError(f"forces_z: set at the split for {len(self.ids)} particles, asked for others")
+        from mpi4py import MPI
+        f = O.forces
+        for k in self.own:
+            self.mine[k] = f.f(self.ids[k], True)[2]
+        self.comm.Allreduce(self.mine, self.all, op=MPI.SUM)
+        return self.all.tolist()
+
+
 #: this process's ``Exchange`` (after the split)
 _exchange = None
 
@@ -241,58 +296,132 @@ def build_in_turn(make):
 
 def prepare(test, interval=None, quiet=False):
     """The engines of *test*'s run under mpy (or in one process): checks, the subdomains
-    (``decompose``), the collider mpy needs for the split, the ``Sampler`` and its PyRunner.
-    Returns (comm or None, each particle's subdomain)."""
-    global _sampler
+    (``decompose``, the crack faces' contact zone in one), the collider mpy needs for the split,
+    the ``Sampler`` and its PyRunner. Returns (comm or None, each particle's subdomain)."""
+    global _sampler, _zone
     check(test)
     rank, size = processes()
     interval = interval or test.p.interval
-    O.engines = [e for e in O.engines if not isinstance(e, InteractionLoop)]  # every bond is the engine's
+    _zone = contact_zone(test)
+    if not _zone:  # every bond is the engine's and no contact is ever made
+        O.engines = [e for e in O.engines if not isinstance(e, InteractionLoop)]
     comm, sub = None, np.zeros(len(O.bodies), int)
     if size > 1:
         from yade import mpy
         comm = mpy.comm
         e = engine()
+        x = np.array([b.state.pos[0] for b in O.bodies])
         # a particle's work: half of each of its bonds, and its integration, weighed as two bonds (from the
         # engine's and NewtonIntegrator's shares of a step, doc/benchmarks.md)
         ends = np.bincount(np.concatenate([e.id1, e.id2]).astype(int), minlength=len(O.bodies))
-        sub = decompose([b.state.pos[0] for b in O.bodies], size - 1, weights=ends / 2 + 2)
+        sub = decompose(x, size - 1, weights=ends / 2 + 2,
+                        together=(x[_zone].min(), x[_zone].max()) if _zone else None)
         for b, k in zip(O.bodies, sub):
             b.subdomain = int(k)
+            b.bounded = True  # mpy's collider finds each subdomain's extent from every particle's bounds
         r = min(b.shape.radius for b in O.bodies)
         # mpy finds a subdomain's neighbours by the collider's bounds: within one bond of a slab
-        O.engines = O.engines[:1] + [InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.5 * r)] + O.engines[1:]
+        O.engines = O.engines[:1] + [InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=0.5 * r,
+                                                           label=MPY_COLLIDER)] + O.engines[1:]
         mpy.VERBOSE_OUTPUT, mpy.ACCUMULATE_FORCES, mpy.ERASE_REMOTE_MASTER = False, False, True
     engine().compactDropped = False  # every process keeps the one-process chunks (ParallelBondEngine.compactDropped)
+    # the split's step applies no force, in one process alike: mpy makes the copies during it, after the bond
+    # engine has run (a worker would miss its crossing bonds' forces), its collider sees every particle, and a
+    # controller would read only this worker's forces (NewtonIntegrator runs: mpy needs it)
+    for e in _physics(test):
+        e.dead = True
+        if isinstance(e, InteractionLoop):
+            # the collider may find a worker's new contacts in another order than the one process's (ties in its
+            # sort): the loop goes through them sorted by ids, in one process too, so each sum has one order
+            e.loopOnSortedInteractions = True
     _sampler = Sampler(test, interval, comm, quiet)
     O.engines = O.engines + [PyRunner(command="import delam.mpi; delam.mpi._sample()", iterPeriod=interval,
                                       label="delamMpiSampler")]
     return comm, sub
 
 
-def split(comm, test=None):
+#: label of the collider ``prepare`` adds for mpy's split
+MPY_COLLIDER = "delamMpyCollider"
+#: ids of the crack faces' contact zone (``contact_zone``) at ``prepare``
+_zone = []
+
+
+def _is_contact_engine(e):
+    """Whether engine *e* is the crack faces' collider or the InteractionLoop (not mpy's collider)."""
+    return isinstance(e, InteractionLoop) or (isinstance(e, InsertionSortCollider) and e.label != MPY_COLLIDER)
+
+
+def _contact_engines():
+    """The crack faces' collider and the InteractionLoop, if the scene has them."""
+    return [e for e in O.engines if _is_contact_engine(e)]
+
+
+def _controllers(test):
+    """The PyRunners of *test*'s controllers in O.engines (the MMB's lever)."""
+    labels = {c.label for c in test.controllers}
+    return [e for e in O.engines if isinstance(e, PyRunner) and e.label in labels]
+
+
+def _physics(test):
+    """The engines that give the particles forces: the bond engine, the crack faces' collider and
+    the InteractionLoop, and *test*'s controllers."""
+    return [e for e in O.engines if isinstance(e, ParallelBondEngine)] + _contact_engines() + _controllers(test)
+
+
+def split(comm, test):
     """The first step, and with it mpy's split (the master's scene to the workers, each
-    subdomain's copies of its neighbours' particles); then the collider goes (bodies do not
-    migrate) and each process keeps only the bonds it computes
-    (``ParallelBondEngine.keepComputed``, their chunks as before). In one process: the first
-    step. *test*: pointed at the new scene's bond engine (a worker's scene is the master's, sent
-    at the split), so that the one it built and all its bonds are freed. Returns how many bonds
-    this process dropped."""
+    subdomain's copies of its neighbours' particles); then mpy's collider and the potential
+    contacts it made go (bodies do not migrate) and each process keeps only the bonds it
+    computes (``ParallelBondEngine.keepComputed``, their chunks as before). The crack faces'
+    collider and the InteractionLoop, which sat out the first step, run from the second on the
+    worker that holds the contact zone (in one process: in it), its particles bounded as before,
+    and go elsewhere; *test*'s controllers, which sat it out too, run from the second step on the
+    workers, reading their forces through ``GatheredForces``. *test* is pointed at the new
+    scene's bond engine (a worker's scene is the master's, sent at the split), so that the one it
+    built and all its bonds are freed. Returns how many bonds this process dropped."""
     if comm is None:
         O.run(1, True)
+        for e in _physics(test):
+            e.dead = False
         return 0
     global _exchange
     from yade import mpy
     mpy.mpirun(1)
-    O.engines = [e for e in O.engines if not isinstance(e, InsertionSortCollider)]  # bodies do not migrate
-    _exchange = Exchange(comm.Get_rank())
+    O.engines = [e for e in O.engines if not (isinstance(e, InsertionSortCollider) and e.label == MPY_COLLIDER)]
+    O.interactions.eraseNonReal()
+    rank = comm.Get_rank()
+    holds = bool(_zone) and O.bodies[_zone[0]] is not None and O.bodies[_zone[0]].subdomain == rank
+    zone = set(_zone) if holds else set()
+    for b in O.bodies:  # bounds as before the split: the zone's for its collider, none elsewhere (NewtonIntegrator
+        if b is not None:  # would trigger the collider by a bound left behind)
+            b.bounded, b.bound = b.id in zone, None
+    for e in O.engines:
+        if isinstance(e, ParallelBondEngine):
+            e.dead = False
+    if holds:
+        for e in _contact_engines():
+            e.dead = False
+        # mpy's redirection (loops over the bodies present) keeps the collider's lists short and it then finds no
+        # contact: off here (setting enableRedirection False clears it), NewtonIntegrator still moves only this
+        # subdomain's particles
+        O.bodies.enableRedirection = False
+        O.bodies.enableRedirection = True
+    else:
+        O.engines = [e for e in O.engines if not _is_contact_engine(e)]
+    _exchange = Exchange(rank)
+    if test.controllers:  # a lever: its forces gathered among the workers, the master idle
+        from mpi4py import MPI
+        workers = comm.Split(1 if rank else MPI.UNDEFINED, rank)
+        if rank:
+            test.forces_z = GatheredForces(workers, rank, test.loaded)
+            for e in _controllers(test):
+                e.dead = False
     for e in O.engines:  # mpy's runners with nothing to do (no collider, no forces to the master), and its exchange ours
         if isinstance(e, PyRunner) and e.label in ("collisionChecker", "isendRecvForcesRunner", "waitForcesRunner"):
             e.dead = True
         if isinstance(e, PyRunner) and e.label == "sendRecvStatesRunner":
             e.command = "import delam.mpi; delam.mpi._exchange_states()"
-    if test is not None:
-        test.engine = engine()
+    test.engine = engine()
     dropped = engine().keepComputed()
     runner.trim_memory()
     return dropped
@@ -311,7 +440,14 @@ def run(test, prefix, interval=None, quiet=False):
     t0 = time.time()
     split(comm, test)
     held = [len(engine().id1)]  # the bonds this process keeps (keepComputed)
-    O.run(steps - 1, True)
+    try:
+        O.run(steps - 1, True)
+    except Exception:
+        if comm is None:
+            raise
+        import traceback
+        traceback.print_exc()
+        comm.Abort(1)  # the others would wait for this process's messages for ever
     wall = time.time() - t0
     record = breaks.break_record(engine())
     if comm is not None:
