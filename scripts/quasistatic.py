@@ -14,27 +14,13 @@ against CBT).
 import sys
 import time
 
-from delam import dcb, els, enf, mmb, quasistatic, report, runner
+from delam import quasistatic, report, runner
 
-TESTS = {"DCB": (dcb.params, dcb.DCB), "ELS": (lambda preset="fast", **kw: els.params("ELS", preset, **kw), els.ELS),
-         "FRMM": (lambda preset="fast", **kw: els.params("FRMM", preset, **kw), els.FRMM),
-         "ENF": (enf.params, enf.ENF), "MMB": (mmb.params, mmb.MMB)}
-
-
-def make(preset="fast", **overrides):
-    """The parameters of the test named by TEST (a table column, else the command line)."""
-    from yade.params import table
-    if table.TEST not in TESTS:
-        raise ValueError(f"TEST must be one of {sorted(TESTS)}, got {table.TEST!r}")
-    return TESTS[table.TEST][0](preset, **overrides)
-
-
-from_argv = next((a for a in sys.argv[1:] if a in TESTS), "DCB")
-# MMBParams holds every ENFParams, ELSParams and DCBParams field too, so one read serves the five tests
-p, out = runner.params_from_table(mmb.MMBParams, make, out="", extra=dict(TEST=from_argv, BREAKS=3000))
+from_argv = next((a for a in sys.argv[1:] if a in runner.tests()), "DCB")
+name, cls, p, out = runner.test_from_table(from_argv, extra=dict(BREAKS=3000))
 from yade.params import table  # noqa: E402
 
-out, cls = out or table.TEST.lower(), TESTS[table.TEST][1]
+out = out or name.lower()
 t0 = time.time()
 test = cls(p)
 rows = quasistatic.crack_growth(test, breaks=table.BREAKS)

@@ -253,7 +253,7 @@ class GatheredForces:
         self.mine, self.all = np.zeros(len(self.ids)), np.zeros(len(self.ids))
 
     def __call__(self, ids):
-        if len(ids) != len(self.ids) or list(ids) != self.ids:
+        if list(ids) != self.ids:
             raise ValueError(f"forces_z: set at the split for {len(self.ids)} particles, asked for others")
         from mpi4py import MPI
         f = O.forces
@@ -387,7 +387,7 @@ def split(comm, test):
     global _exchange
     from yade import mpy
     mpy.mpirun(1)
-    O.engines = [e for e in O.engines if not (isinstance(e, InsertionSortCollider) and e.label == MPY_COLLIDER)]
+    O.engines = [e for e in O.engines if e.label != MPY_COLLIDER]
     O.interactions.eraseNonReal()
     rank = comm.Get_rank()
     holds = bool(_zone) and O.bodies[_zone[0]] is not None and O.bodies[_zone[0]].subdomain == rank
@@ -395,12 +395,7 @@ def split(comm, test):
     for b in O.bodies:  # bounds as before the split: the zone's for its collider, none elsewhere (NewtonIntegrator
         if b is not None:  # would trigger the collider by a bound left behind)
             b.bounded, b.bound = b.id in zone, None
-    for e in O.engines:
-        if isinstance(e, ParallelBondEngine):
-            e.dead = False
     if holds:
-        for e in _contact_engines():
-            e.dead = False
         # mpy's redirection (loops over the bodies present) keeps the collider's lists short and it then finds no
         # contact: off here (setting enableRedirection False clears it), NewtonIntegrator still moves only this
         # subdomain's particles
@@ -409,13 +404,16 @@ def split(comm, test):
     else:
         O.engines = [e for e in O.engines if not _is_contact_engine(e)]
     _exchange = Exchange(rank)
-    if test.controllers:  # a lever: its forces gathered among the workers, the master idle
+    if test.controllers:  # a lever: its forces gathered among the workers, the master without it
         from mpi4py import MPI
         workers = comm.Split(1 if rank else MPI.UNDEFINED, rank)
         if rank:
             test.forces_z = GatheredForces(workers, rank, test.loaded)
-            for e in _controllers(test):
-                e.dead = False
+        else:
+            drop = {e.label for e in _controllers(test)}
+            O.engines = [e for e in O.engines if e.label not in drop]
+    for e in _physics(test):  # what this process kept of them, from the second step on
+        e.dead = False
     for e in O.engines:  # mpy's runners with nothing to do (no collider, no forces to the master), and its exchange ours
         if isinstance(e, PyRunner) and e.label in ("collisionChecker", "isendRecvForcesRunner", "waitForcesRunner"):
             e.dead = True

@@ -449,6 +449,34 @@ def params_from_table(params_class, make, default_preset="fast", out="run", extr
     return make(given.PRESET, **chosen), given.OUT
 
 
+def tests():
+    """Every test by its TEST name: (parameters function ``(preset, **overrides)``, scene class)."""
+    from delam import dcb, els, enf, mmb
+    return {"DCB": (dcb.params, dcb.DCB), "ELS": (lambda preset="fast", **kw: els.params("ELS", preset, **kw), els.ELS),
+            "FRMM": (lambda preset="fast", **kw: els.params("FRMM", preset, **kw), els.FRMM),
+            "ENF": (enf.params, enf.ENF), "MMB": (mmb.params, mmb.MMB)}
+
+
+def test_from_table(default_test="DCB", out="", extra=None, defaults=None):
+    """(TEST name, scene class, parameters, output prefix) of the test a yade-batch line names in
+    its TEST column (*default_test* if none), its parameters from the other columns
+    (``params_from_table``; MMBParams holds every test's fields, and a column the named test does
+    not have is refused by its parameters function) over *defaults* (a dict of fields). *extra*:
+    more columns, as for ``params_from_table``."""
+    from delam import mmb
+    registry = tests()
+
+    def make(preset="fast", **overrides):
+        from yade.params import table
+        if table.TEST not in registry:
+            raise ValueError(f"TEST must be one of {sorted(registry)}, got {table.TEST!r}")
+        return registry[table.TEST][0](preset, **{**(defaults or {}), **overrides})
+
+    p, out = params_from_table(mmb.MMBParams, make, out=out, extra={"TEST": default_test, **(extra or {})})
+    from yade.params import table
+    return table.TEST, registry[table.TEST][1], p, out
+
+
 def resume_requested():
     """Whether a script's run continues from its checkpoint (``Checkpoint``): ``--resume`` on the
     script's command line (``yade -n -x scripts/dcb.py --resume``) or a RESUME column set to True."""
