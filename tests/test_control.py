@@ -40,6 +40,15 @@ def test_controlled_run_meets_its_tolerance_and_measures_its_coefficient(tmp_pat
     assert free.max() > 0.1 * 1.5  # it sped up while nothing was near failure
     assert slow[-1] < free.max()  # and is slower where the front breaks
     assert table[-1, 0] >= 1.5 - 1e-6  # it reached the target
+    # A DCB's crack grows at omega delta about constant (delta ~ a^2, omega ~ 1/a^2; omega is
+    # measured every 3 primary breaks, so it steps): once primary bonds break, the speed aimed at
+    # is nearly a fixed rate, and a fixed rate as careful takes the steps the summary states.
+    growing = rows[:, 7] > 0
+    od = rows[growing, 6] * rows[growing, 1]
+    delta = rows[growing, 1]
+    assert np.ptp(od) / np.median(od) < 0.5 * np.ptp(delta) / np.median(delta)
+    assert s["rate_near"] == pytest.approx(np.median(rows[rows[:, 8] > 0, 2]))
+    assert s["steps"] < s["fixed_steps"] < 3 * s["steps"]
 
 
 @pytest.mark.slow

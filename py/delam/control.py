@@ -224,12 +224,27 @@ class LoadingController:
         """dict: ``controlled`` (True), ``rate_min``, ``rate_max`` [m/s] (the speeds it used),
         ``coefficient`` (the last measured distance per unit epsilon) [-], ``epsilon`` (at the end)
         [-], ``rate_swings`` (how often the speed turned between rising and falling after a
-        change of more than 10%: ``swings``) [-] and ``calibrations`` (quasi-static checks it
-        learnt from) [-]."""
+        change of more than 10%: ``swings``) [-], ``calibrations`` (quasi-static checks it
+        learnt from) [-], and ``rate_near`` and ``fixed_steps`` (``fixed_equivalent``)."""
         rates = np.array([r[2] for r in self.rows]) if self.rows else np.array([self.test.rate])
         return dict(controlled=True, rate_min=float(rates.min()), rate_max=float(rates.max()),
                     coefficient=self.coefficient, epsilon=self.epsilon, rate_swings=len(swings(rates)),
-                    calibrations=len(self.calibrations))
+                    calibrations=len(self.calibrations), **self.fixed_equivalent())
+
+    def fixed_equivalent(self):
+        """What a fixed rate as careful as this run would cost: dict ``rate_near`` [m/s], the
+        median speed of the control steps once the interface neared failure (where the peak and
+        the propagation branch are made, and so the run's accuracy), and ``fixed_steps`` [-], the
+        steps a fixed rate at that speed would take from rest to the test's target at the present
+        ``O.dt``; both NaN if the interface never neared failure. Where omega delta stays constant
+        while the crack grows (a DCB: delta ~ a^2, omega ~ 1/a^2), the controlled speed is that
+        fixed rate from the peak on, and the run saves only what it gained before it
+        (doc/results.md, "What the controller saves")."""
+        near = np.array([r[2] for r in self.rows if r[8]])
+        if not len(near):
+            return dict(rate_near=math.nan, fixed_steps=math.nan)
+        rate = float(np.median(near))
+        return dict(rate_near=rate, fixed_steps=float(math.ceil(self.test.p.target / (rate * O.dt))))
 
     def write_csv(self, path):
         """Write ``rows`` to *path* (COLUMNS with units); returns *path*."""

@@ -117,8 +117,12 @@ def control_text(s):
     """The loading controller's part of the summary line (``delam.control``); empty for a fixed rate."""
     if not s.get("controlled"):
         return ""
-    return (f"; speed controlled, {s['rate_min']:.3g} to {s['rate_max']:.3g} m/s (distance from quasi-static "
+    text = (f"; speed controlled, {s['rate_min']:.3g} to {s['rate_max']:.3g} m/s (distance from quasi-static "
             f"{s['coefficient']:.2f} x v / (omega delta), measured)")
+    if math.isfinite(s.get("fixed_steps", math.nan)):
+        text += (f", {s['rate_near']:.3g} m/s near failure: a fixed rate at it would take "
+                 f"{s['fixed_steps']:.0f} steps ({s['steps'] / s['fixed_steps']:.2f} of them run)")
+    return text
 
 
 def quasi_static_text(s):
