@@ -3,7 +3,8 @@
 A scene of parallel bonds runs, in this order: ``ForceResetter``, the ``ParallelBondEngine``
 (when the bonds are held by it), a collider (when crack faces can meet), the
 ``InteractionLoop`` with the bond law, the scene's controllers (PyRunners that set a load line's
-velocities from the forces), ``NewtonIntegrator`` and the scene's other ``PyRunner``s.
+velocities from the forces), the integrator (``LatticeIntegrator``, NewtonIntegrator's leap-frog in one
+flat loop) and the scene's other ``PyRunner``s.
 ``install`` builds that list from what the scene needs and checks it (``check_engines``) before
 it is set; nothing else in the package edits ``O.engines`` (``fast_bonds`` is for scenes whose
 engine list a user wrote by hand).
@@ -16,7 +17,7 @@ scene's methods are called without putting objects into ``builtins``.
 from yade import O
 from yade.wrapper import (ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom6D,
                           InteractionLoop, Ip2_ParallelBondMat_ParallelBondMat_ParallelBondPhys,
-                          Law2_ScGeom_ParallelBondPhys_Brittle, NewtonIntegrator, ParallelBondEngine,
+                          LatticeIntegrator, Law2_ScGeom_ParallelBondPhys_Brittle, ParallelBondEngine,
                           PyRunner)
 
 #: Callables of the PyRunners made by ``runner``, by label.
@@ -70,8 +71,8 @@ def call(label):
 def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), roles=(), controllers=()):
     """Set ``O.engines`` for a bonded scene and return its ``ParallelBondEngine`` (or None).
 
-    *loop*: the InteractionLoop of the bond law (``bond_loop``). *damping*: NewtonIntegrator's
-    local damping [-]. *bond_engine*: a ``ParallelBondEngine``, or True for a new one, that takes
+    *loop*: the InteractionLoop of the bond law (``bond_loop``). *damping*: the integrator's
+    local damping [-] (``LatticeIntegrator``, labelled ``newton``). *bond_engine*: a ``ParallelBondEngine``, or True for a new one, that takes
     the scene's intact bonds (``ParallelBondEngine.adopt``; it shares the law's break record and
     ``recordBreaks``), None to leave every bond an interaction. *collider*: a collider for
     crack-face contacts, or None. *runners*: PyRunners (``runner``), run last in their order.
@@ -86,7 +87,7 @@ def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), role
         bond_engine.breaks, bond_engine.recordBreaks = law.breaks, law.recordBreaks
     engines = ([ForceResetter()] + ([bond_engine] if bond_engine is not None else []) +
                ([collider] if collider is not None else []) +
-               [loop] + list(controllers) + [NewtonIntegrator(damping=damping, label="newton")] + list(runners))
+               [loop] + list(controllers) + [LatticeIntegrator(damping=damping, label="newton")] + list(runners))
     check_engines(engines, roles)
     O.engines = engines
     if bond_engine is not None:

@@ -300,6 +300,8 @@ def prepare(test, interval=None, quiet=False):
     the ``Sampler`` and its PyRunner. Returns (comm or None, each particle's subdomain)."""
     global _sampler, _zone
     check(test)
+    # mpy finds the integrator by its class's name: NewtonIntegrator itself, in one process alike (the same arithmetic)
+    O.engines = [_newton(e) if isinstance(e, NewtonIntegrator) else e for e in O.engines]
     rank, size = processes()
     interval = interval or test.p.interval
     _zone = contact_zone(test)
@@ -338,6 +340,14 @@ def prepare(test, interval=None, quiet=False):
     O.engines = O.engines + [PyRunner(command="import delam.mpi; delam.mpi._sample()", iterPeriod=interval,
                                       label="delamMpiSampler")]
     return comm, sub
+
+
+def _newton(integrator):
+    """A NewtonIntegrator with *integrator*'s attributes (*integrator* itself if it is one)."""
+    if type(integrator) is NewtonIntegrator:
+        return integrator
+    keep = {k: v for k, v in integrator.dict().items() if k in NewtonIntegrator().dict()}
+    return NewtonIntegrator(**keep)
 
 
 #: label of the collider ``prepare`` adds for mpy's split

@@ -1,0 +1,149 @@
+#include "LatticeIntegrator.hpp"
+#include <lib/high-precision/Constants.hpp>
+#include <core/Scene.hpp>
+#include <core/State.hpp>
+
+namespace yade {
+
+YADE_PLUGIN((LatticeIntegrator));
+CREATE_LOGGER(LatticeIntegrator);
+
+namespace {
+	// NewtonIntegrator::cundallDamp2nd: each component of the acceleration scaled by 1 -+ damping, opposing the motion.
+	inline void damp(Real damping, Real dt, const Vector3r& vel, Vector3r& accel)
+	{
+		for (int i = 0; i < 3; i++) {
+			const Real x = accel[i] * (vel[i] + 0.5 * dt * accel[i]);
+			accel[i] *= 1 - damping * Real((Real(0) < x) - (x < Real(0)));
+		}
+	}
+	// The rotation by angVel over dt as a quaternion, as Eigen's AngleAxis gives it: (cos h, sin h axis), h = |angVel| dt / 2. For
+	// h below 1e-3 the series of cos h and sin h / h to h^4, whose errors (h^6 / 720, h^6 / 5040) lie far below rounding.
+	inline Quaternionr increment(const Vector3r& angVel, Real angle2, Real dt)
+	{
+		const Real h2 = 0.25 * angle2 * dt * dt;
+		if (h2 < 1e-6) {
+			const Real  w = 1 - h2 * (0.5 - h2 * (1. / 24));
+			const Real  s = 0.5 * dt * (1 - h2 * (1. / 6 - h2 * (1. / 120)));
+			Quaternionr q;
+			q.w()   = w;
+			q.vec() = s * angVel;
+			return q;
+		}
+		const Real angle = math::sqrt(angle2);
+		return Quaternionr(AngleAxisr(angle * dt, angVel / angle));
+	}
+}
+
+const char* LatticeIntegrator::unsupported() const
+{
+	if (scene->isPeriodic) return "a periodic cell";
+	if (densityScaling) return "density scaling";
+#ifdef YADE_BODY_CALLBACK
+	if (not callbacks.empty()) return "body callbacks";
+#endif
+	if (not simpleBodies) return "clumps or aspherical bodies";
+	return nullptr;
+}
+
+void LatticeIntegrator::action()
+{
+	// every step (a body's flags may change between steps): it reads what the loop reads next, and costs little
+	simpleBodies      = true;
+	const auto& bodies = scene->bodies->body;
+	for (const auto& b : bodies)
+		if (b and (not b->isStandalone() or b->isAspherical())) simpleBodies = false;
+	if (unsupported()) {
+		fallbacks++;
+		NewtonIntegrator::action();
+		return;
+	}
+	integrate();
+}
+
+// NewtonIntegrator::action for standalone spheres in an aperiodic scene without density scaling: the same arithmetic in the
+// same order, but the rotation increment's series and the energy terms, summed over the bodies before they are added.
+void LatticeIntegrator::integrate()
+{
+	scene->forces.sync();
+	if (warnNoForceReset and scene->forces.lastReset < scene->iter)
+		LOG_WARN(
+		        "O.forces last reset in step " << scene->forces.lastReset << ", while the current step is " << scene->iter
+		                                       << ". Did you forget to include ForceResetter in O.engines?");
+	const Real  dt = scene->dt;
+	const auto& bodies = scene->bodies->body; // the container's vector: BodyContainer::operator[] is not inline
+	const long  n      = long(bodies.size());
+	const Real  damping = this->damping;
+	const bool  damped  = damping != 0;
+	const bool  hasGravity = gravity != Vector3r::Zero();
+	// Each particle's state is two pointers away (Body, then State): fetched ahead, the loads of several particles overlap.
+	constexpr long ahead = 8;
+	const bool     energy  = scene->trackEnergy;
+	Real           maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
+#pragma omp parallel for schedule(static) reduction(max : maxDisp) reduction(+ : dissipated, kinTrans, kinRot, gravityWork)
+	for (long id = 0; id < n; id++) {
+		if (id + 2 * ahead < n and bodies[id + 2 * ahead]) __builtin_prefetch(&bodies[id + 2 * ahead]->state);
+		if (id + ahead < n and bodies[id + ahead]) {
+			const char* next = reinterpret_cast<const char*>(bodies[id + ahead]->state.get());
+			for (int line = 0; line < 4; line++)
+				__builtin_prefetch(next + 64 * line);
+		}
+		const Body* b = bodies[id].get();
+		if (not b or ((mask > 0) and not b->maskCompatible(mask))) continue;
+#ifdef YADE_MPI
+		if (scene->subdomain != b->subdomain or b->getIsSubdomain() or b->getIsFluidDomainBbox()) continue;
+#endif
+		State&         s       = *b->state;
+		const unsigned  blocked = s.blockedDOFs;
+		const Vector3r& f       = scene->forces.getForce(id);
+		const Vector3r& m       = scene->forces.getTorque(id);
+		if (energy) { // NewtonIntegrator::updateEnergy, before the velocities change; summed here, added once
+			if (damped and s.isDamped)
+				dissipated += (s.vel.cwiseAbs().dot((f + s.mass * gravity).cwiseAbs()) + s.angVel.cwiseAbs().dot(m.cwiseAbs())) * damping * dt;
+			kinTrans += 0.5 * s.mass * s.vel.squaredNorm();
+			kinRot += 0.5 * s.angVel.dot(s.inertia.cwiseProduct(s.angVel));
+			gravityWork -= gravity.dot(s.vel) * s.mass * dt;
+		}
+		if (blocked != State::DOF_ALL) {
+			Vector3r        linAccel, angAccel;
+			if (blocked == 0) {
+				linAccel = dampGravity ? Vector3r(f / s.mass + gravity) : Vector3r(f / s.mass);
+				angAccel = m.cwiseQuotient(s.inertia);
+			} else {
+				linAccel = angAccel = Vector3r::Zero();
+				for (int i = 0; i < 3; i++) {
+					if (not(blocked & State::axisDOF(i, false))) linAccel[i] += f[i] / s.mass + (dampGravity ? gravity[i] : Real(0));
+					if (not(blocked & State::axisDOF(i, true))) angAccel[i] += m[i] / s.inertia[i];
+				}
+			}
+			if (damped and s.isDamped) damp(damping, dt, s.vel, linAccel);
+			if (not dampGravity and hasGravity)
+				for (int i = 0; i < 3; i++)
+					if (not(blocked & State::axisDOF(i, false))) linAccel[i] += gravity[i];
+			s.vel += dt * linAccel;
+			if (damped and s.isDamped) damp(damping, dt, s.angVel, angAccel);
+			s.angVel += dt * angAccel;
+		}
+		s.pos += s.vel * dt;
+		const Real angle2 = s.angVel.squaredNorm();
+		if (angle2 != 0) s.ori = increment(s.angVel, angle2, dt) * s.ori;
+		s.ori.normalize();
+		if (b->bound) { // NewtonIntegrator::saveMaximaDisplacement: above 1 tells the collider to run
+			const Vector3r disp = s.pos - b->bound->refPos;
+			const Real     most = math::max(math::abs(disp[0]), math::max(math::abs(disp[1]), math::abs(disp[2])));
+			maxDisp             = math::max(maxDisp, (not most or most < b->bound->sweepLength) ? Real(0.5) : Real(2));
+		}
+	}
+	maxVelocitySq = maxDisp;
+	if (energy) {
+		if (damped) scene->energy->add(dissipated, "nonviscDamp", nonviscDampIx, /*non-incremental*/ false);
+		if (not kinSplit) scene->energy->add(kinTrans + kinRot, "kinetic", kinEnergyIx, /*non-incremental*/ true);
+		else {
+			scene->energy->add(kinTrans, "kinTrans", kinEnergyTransIx, true);
+			scene->energy->add(kinRot, "kinRot", kinEnergyRotIx, true);
+		}
+		scene->energy->add(gravityWork, "gravWork", fieldWorkIx, /*non-incremental*/ false);
+	}
+}
+
+} // namespace yade

@@ -1,0 +1,28 @@
+// NewtonIntegrator's leap-frog for a scene of spheres, in one flat loop: the integration of a bonded lattice.
+#pragma once
+
+#include <pkg/dem/NewtonIntegrator.hpp>
+
+namespace yade {
+
+class LatticeIntegrator : public NewtonIntegrator {
+	// Why the fast loop cannot take this step, or nullptr: a case it leaves to NewtonIntegrator's own loop.
+	const char* unsupported() const;
+	void        integrate(); // the fast loop
+	bool        simpleBodies  = false; // every body standalone (no clump) and spherical
+
+public:
+	void action() override;
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS(LatticeIntegrator,NewtonIntegrator,
+		"NewtonIntegrator's leap-frog (the same translation, Cundall's local damping of the accelerations, :yref:`blockedDOFs<State.blockedDOFs>`, gravity and spherical rotation) in one flat loop over the bodies, for a scene of spheres such as a bonded lattice: the particles' :yref:`State` objects are fetched ahead (each is two pointers away), the damping's signs are taken without branches and a small rotation increment's quaternion comes from its series (error far below rounding), so the results equal NewtonIntegrator's to rounding at a fraction of its cost. "
+		"Every attribute is NewtonIntegrator's and means the same; a collider reads :yref:`maxVelocitySq<NewtonIntegrator.maxVelocitySq>` as from NewtonIntegrator.\n\n"
+		"A step it does not cover falls back to NewtonIntegrator's own loop, with the same result: a periodic cell, clumps, an :yref:`aspherical<Body.aspherical>` body, density scaling or body callbacks. With :yref:`O.trackEnergy<Omega.trackEnergy>` it adds NewtonIntegrator's energy terms (kinetic, ``nonviscDamp``, ``gravWork``), each summed over the bodies once per step. :yref:`fallbacks<LatticeIntegrator.fallbacks>` counts those steps.",
+		((long,fallbacks,0,Attr::readonly,"Steps integrated by NewtonIntegrator's own loop, because of a case the fast loop does not cover (see the class description) [-]."))
+	);
+	// clang-format on
+	DECLARE_LOGGER;
+};
+REGISTER_SERIALIZABLE(LatticeIntegrator);
+
+} // namespace yade
