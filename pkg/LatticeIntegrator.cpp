@@ -1,4 +1,5 @@
 #include "LatticeIntegrator.hpp"
+#include "ParallelBondEngine.hpp"
 #include <lib/high-precision/Constants.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
@@ -42,17 +43,14 @@ const char* LatticeIntegrator::unsupported() const
 #ifdef YADE_BODY_CALLBACK
 	if (not callbacks.empty()) return "body callbacks";
 #endif
-	if (not simpleBodies) return "clumps or aspherical bodies";
+	// every step, since a body's flags may change between steps
+	for (const auto& b : scene->bodies->body)
+		if (b and (not b->isStandalone() or b->isAspherical())) return "clumps or aspherical bodies";
 	return nullptr;
 }
 
 void LatticeIntegrator::action()
 {
-	// every step (a body's flags may change between steps): it reads what the loop reads next, and costs little
-	simpleBodies      = true;
-	const auto& bodies = scene->bodies->body;
-	for (const auto& b : bodies)
-		if (b and (not b->isStandalone() or b->isAspherical())) simpleBodies = false;
 	if (unsupported()) {
 		fallbacks++;
 		NewtonIntegrator::action();
@@ -76,18 +74,11 @@ void LatticeIntegrator::integrate()
 	const Real  damping = this->damping;
 	const bool  damped  = damping != 0;
 	const bool  hasGravity = gravity != Vector3r::Zero();
-	// Each particle's state is two pointers away (Body, then State): fetched ahead, the loads of several particles overlap.
-	constexpr long ahead = 8;
 	const bool     energy  = scene->trackEnergy;
 	Real           maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
 #pragma omp parallel for schedule(static) reduction(max : maxDisp) reduction(+ : dissipated, kinTrans, kinRot, gravityWork)
 	for (long id = 0; id < n; id++) {
-		if (id + 2 * ahead < n and bodies[id + 2 * ahead]) __builtin_prefetch(&bodies[id + 2 * ahead]->state);
-		if (id + ahead < n and bodies[id + ahead]) {
-			const char* next = reinterpret_cast<const char*>(bodies[id + ahead]->state.get());
-			for (int line = 0; line < 4; line++)
-				__builtin_prefetch(next + 64 * line);
-		}
+		ParallelBondEngine::prefetchState(bodies, id);
 		const Body* b = bodies[id].get();
 		if (not b or ((mask > 0) and not b->maskCompatible(mask))) continue;
 #ifdef YADE_MPI

@@ -9,7 +9,6 @@ class LatticeIntegrator : public NewtonIntegrator {
 	// Why the fast loop cannot take this step, or nullptr: a case it leaves to NewtonIntegrator's own loop.
 	const char* unsupported() const;
 	void        integrate(); // the fast loop
-	bool        simpleBodies  = false; // every body standalone (no clump) and spherical
 
 public:
 	void action() override;

@@ -26,17 +26,9 @@ void ParallelBondEngine::gather(size_t nBodies)
 {
 	particles.resize(nBodies);
 	const auto& bodies = scene->bodies->body; // the container's vector: BodyContainer::operator[] is not inline
-	// Each particle's state is two pointers away (Body, then State): fetched ahead, the loads of several particles
-	// overlap instead of each waiting for its own chain.
-	constexpr long ahead = 8;
 #pragma omp parallel for schedule(static)
 	for (long id = 0; id < long(nBodies); id++) {
-		if (id + 2 * ahead < long(nBodies) and bodies[id + 2 * ahead]) __builtin_prefetch(&bodies[id + 2 * ahead]->state);
-		if (id + ahead < long(nBodies) and bodies[id + ahead]) {
-			const char* next = reinterpret_cast<const char*>(bodies[id + ahead]->state.get());
-			for (int line = 0; line < 4; line++)
-				__builtin_prefetch(next + 64 * line);
-		}
+		prefetchState(bodies, id);
 		const auto& b = bodies[id];
 		Particle&   p = particles[id];
 		p.here        = bool(b);

@@ -3,6 +3,7 @@
 
 #include "ParallelBondBreakRecord.hpp"
 #include "ParallelBondRole.hpp"
+#include <core/Body.hpp>
 #include <core/GlobalEngine.hpp>
 #include <algorithm>
 #include <array>
@@ -83,6 +84,20 @@ class ParallelBondEngine : public GlobalEngine {
 	template <class Keep> void keepOnly(Keep keep);
 
 public:
+	// Prefetch what a loop over the bodies by id reads a few iterations on: the Body of id + 16 (its State pointer) and the
+	// first four cache lines of the State of id + 8. Each State is two pointers away (Body, then State); fetched ahead, the
+	// loads of several particles overlap instead of each waiting for its own chain (gather, LatticeIntegrator).
+	static void prefetchState(const std::vector<shared_ptr<Body>>& bodies, long id)
+	{
+		constexpr long ahead = 8;
+		const long     n     = long(bodies.size());
+		if (id + 2 * ahead < n and bodies[id + 2 * ahead]) __builtin_prefetch(&bodies[id + 2 * ahead]->state);
+		if (id + ahead < n and bodies[id + ahead]) {
+			const char* next = reinterpret_cast<const char*>(bodies[id + ahead]->state.get());
+			for (int line = 0; line < 4; line++)
+				__builtin_prefetch(next + 64 * line);
+		}
+	}
 	void                action() override;
 	long                adopt(bool all);
 	long                keepComputed();

@@ -44,8 +44,8 @@ def _agree(ref, got, rel):
 def test_the_lattice_integrator_moves_as_newton_undamped_with_gravity():
     """Undamped, gravity damped or not: 300 steps of a loaded DCB agree to rounding, the kinetic
     energy and gravity's work included; no step fell back. (The lattice's rotations amplify a
-    difference of rounding, here the rotation increment's series, by about 1e3 over 2000 steps
-    even undamped: doc/benchmarks.md.)"""
+    difference of rounding, here the rotation increment's series, over longer runs even undamped:
+    doc/benchmarks.md, "The lattice integrator".)"""
     for damp_gravity in (True, False):
         kw = dict(gravity=(0, 0, -9.81), dampGravity=damp_gravity)
         ref = small_dcb(NewtonIntegrator, 300, **kw)

@@ -239,7 +239,7 @@ class LoadingController:
         ``O.dt``; both NaN if the interface never neared failure. Where omega delta stays constant
         while the crack grows (a DCB: delta ~ a^2, omega ~ 1/a^2), the controlled speed is that
         fixed rate from the peak on, and the run saves only what it gained before it
-        (doc/results.md, "What the controller saves")."""
+        (doc/results.md, "The loading controller": what it can save on a DCB)."""
         near = np.array([r[2] for r in self.rows if r[8]])
         if not len(near):
             return dict(rate_near=math.nan, fixed_steps=math.nan)
