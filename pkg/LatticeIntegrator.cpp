@@ -68,14 +68,14 @@ void LatticeIntegrator::integrate()
 		LOG_WARN(
 		        "O.forces last reset in step " << scene->forces.lastReset << ", while the current step is " << scene->iter
 		                                       << ". Did you forget to include ForceResetter in O.engines?");
-	const Real  dt = scene->dt;
-	const auto& bodies = scene->bodies->body; // the container's vector: BodyContainer::operator[] is not inline
-	const long  n      = long(bodies.size());
-	const Real  damping = this->damping;
-	const bool  damped  = damping != 0;
+	const Real  dt         = scene->dt;
+	const auto& bodies     = scene->bodies->body; // the container's vector: BodyContainer::operator[] is not inline
+	const long  n          = long(bodies.size());
+	const Real  damping    = this->damping;
+	const bool  damped     = damping != 0;
 	const bool  hasGravity = gravity != Vector3r::Zero();
-	const bool     energy  = scene->trackEnergy;
-	Real           maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
+	const bool  energy     = scene->trackEnergy;
+	Real        maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
 #pragma omp parallel for schedule(static) reduction(max : maxDisp) reduction(+ : dissipated, kinTrans, kinRot, gravityWork)
 	for (long id = 0; id < n; id++) {
 		ParallelBondEngine::prefetchState(bodies, id);
@@ -84,7 +84,7 @@ void LatticeIntegrator::integrate()
 #ifdef YADE_MPI
 		if (scene->subdomain != b->subdomain or b->getIsSubdomain() or b->getIsFluidDomainBbox()) continue;
 #endif
-		State&         s       = *b->state;
+		State&          s       = *b->state;
 		const unsigned  blocked = s.blockedDOFs;
 		const Vector3r& f       = scene->forces.getForce(id);
 		const Vector3r& m       = scene->forces.getTorque(id);
@@ -96,7 +96,7 @@ void LatticeIntegrator::integrate()
 			gravityWork -= gravity.dot(s.vel) * s.mass * dt;
 		}
 		if (blocked != State::DOF_ALL) {
-			Vector3r        linAccel, angAccel;
+			Vector3r linAccel, angAccel;
 			if (blocked == 0) {
 				linAccel = dampGravity ? Vector3r(f / s.mass + gravity) : Vector3r(f / s.mass);
 				angAccel = m.cwiseQuotient(s.inertia);

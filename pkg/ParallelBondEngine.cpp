@@ -9,7 +9,6 @@
 #include <pkg/dem/ScGeom.hpp>
 #include <algorithm>
 #include <limits>
-#include <limits>
 #include <map>
 #include <stdexcept>
 #include <tuple>
