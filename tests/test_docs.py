@@ -21,7 +21,7 @@ def yref_targets():
     """(header, target) of every :yref:`text<target>` or :yref:`target` in the plugin's headers."""
     out = []
     for path in HEADERS:
-        for ref in re.findall(r":yref:`([^`]*)`", open(path).read()):
+        for ref in re.findall(r":yref:`([^`]*)`", open(path, encoding="utf-8").read()):
             out.append((os.path.basename(path), ref.split("<")[-1].rstrip(">")))
     return out
 
@@ -49,7 +49,7 @@ def test_every_number_attribute_of_the_plugin_states_its_unit():
     """Each Real or integer attribute a user sees has a unit in brackets in its docstring ([-] for a pure number)."""
     missing = []
     for path in HEADERS:
-        text = open(path).read()
+        text = open(path, encoding="utf-8").read()
         for kind, name, flags, doc in re.findall(
                 r"\(\((Real|int|long|double|Vector3r),\s*(\w+),([^\"]*)\"((?:[^\"\\]|\\.)*)\"", text):
             if "hidden" not in flags and not re.search(r"\[[^\]]+\]", doc):
@@ -59,8 +59,8 @@ def test_every_number_attribute_of_the_plugin_states_its_unit():
 
 def test_the_paper_is_cited_in_full():
     """Authors, title, journal and year in the README, in doc/ and in the C++ class docs."""
-    readme = open(os.path.join(ROOT, "README.md")).read()
-    results = open(os.path.join(ROOT, "doc", "results.md")).read()
+    readme = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    results = open(os.path.join(ROOT, "doc", "results.md"), encoding="utf-8").read()
     for text in (readme, results, wrapper.Law2_ScGeom_ParallelBondPhys_Brittle.__doc__,
                  wrapper.ParallelBondRole.__doc__, wrapper.ParallelBondEngine.__doc__):
         flat = " ".join(text.split())
