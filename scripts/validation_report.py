@@ -10,8 +10,9 @@ A specimen is a table line at ``fast`` (its OUT gives the quasi-static limit's O
 which ``accurate`` shares: the same lattice) and, if any, the line with the same columns at
 ``accurate``. Each run's OUT.csv gives its curve; OUT-summary.json (or, for runs made before
 it, the summary line in the yade-batch log DESCRIPTION.log) its steps and wall time. Prints a
-Markdown table: peak and propagation RMS against CBT and against the quasi-static limit,
-displacement at peak, steps, wall time; writes validation.csv and validation.png (every curve
+Markdown table: peak and propagation RMS against CBT and against the quasi-static limit
+(the load averaged over the run's ring, ``report.averaged``, and the limit's peak alike), the
+displacement of the first primary break against the limit's, displacement at peak, steps, wall time; writes validation.csv and validation.png (every curve
 normalised by its CBT initiation load and displacement, beside CBT's) in the working directory.
 """
 import ast
@@ -59,10 +60,23 @@ def cost(prefix, desc):
 def evaluate(p, cbt, prefix, desc, rows):
     """The run's figures against *cbt* (its ``dcb.dcb_theory``) and against the quasi-static *rows*."""
     table = np.loadtxt(prefix + ".csv", delimiter=",", skiprows=1, ndmin=2)
-    disp, load = table[:, 0], report.smoothed(table[:, 1])
+    period = report.ring_period(table)
+    disp, load = table[:, 0], report.averaged(table[:, 1], period)
     steps, wall = cost(prefix, desc)
-    return dict(report.against_theory(cbt, p.length, disp, load), **report.against_static(rows, disp, load),
+    return dict(report.against_theory(cbt, p.length, disp, load), **report.against_static(rows, disp, load, period),
+                crack_start_error=crack_start(table) / first_primary(rows) - 1, ring_period=period,
                 steps=steps, wall=wall, curve=(disp, load))
+
+
+def crack_start(table):
+    """Load-point displacement [mm] of a run's first primary break (the first sample that has one)."""
+    broke = np.flatnonzero(table[:, 4] > 0)
+    return table[broke[0], 0] if len(broke) else math.nan
+
+
+def first_primary(rows):
+    """Load-point displacement [mm] of the quasi-static limit's first primary break."""
+    return rows[np.flatnonzero(rows[:, 3] > 0)[0], 0]
 
 
 def main():
@@ -78,7 +92,8 @@ def main():
         cbt = dcb.dcb_theory(p, corrected=True)  # the same for both presets: the specimen's
         static = report.against_theory(cbt, p.length, *quasistatic.displacement_control(rows))
         records.append(dict(static, specimen=desc, preset="quasi-static", steps=math.nan, wall=math.nan,
-                            static_peak_error=0.0, static_propagation_rms=0.0, cbt=cbt))
+                            static_peak_error=0.0, static_propagation_rms=0.0, crack_start_error=0.0,
+                            ring_period=math.nan, cbt=cbt))
         for desc2, preset, overrides2, prefix2 in (v for _, v in sorted(table.items())):
             if overrides2 != overrides or not os.path.exists(prefix2 + ".csv"):
                 continue
@@ -103,13 +118,14 @@ def rms(x):
 def print_table(records):
     """The Markdown table of the records (one row per quasi-static limit and run)."""
     print("| specimen | run | peak vs CBT | propagation RMS vs CBT | peak vs quasi-static | propagation RMS vs "
-          "quasi-static | displacement at peak | steps | wall |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "quasi-static | crack start vs quasi-static | displacement at peak | steps | wall |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in records:
         qs = r["preset"] == "quasi-static"
         print(f"| {r['specimen']} | {r['preset']} | {pct(r['peak_load_error'])} | {rms(r['propagation_rms'])} | "
               + ("" if qs else f"{pct(r['static_peak_error'])}") + " | "
               + ("" if qs else f"{rms(r['static_propagation_rms'])}") + " | "
+              + ("" if qs else f"{pct(r['crack_start_error'])}") + " | "
               f"{r['peak_displacement']:.2f} mm ({pct(r['peak_displacement_error'])}) | "
               + ("" if qs else f"{r['steps']:,}") + " | " + ("" if qs else f"{r['wall'] / 60:.1f} min") + " |")
 
@@ -117,7 +133,8 @@ def print_table(records):
 def write_csv(records, path):
     """The records' figures as CSV at *path* (fractions, N, mm, s); returns *path*."""
     keys = ("specimen", "preset", "peak_load", "peak_load_error", "propagation_rms", "static_peak_error",
-            "static_propagation_rms", "peak_displacement", "peak_displacement_error", "steps", "wall")
+            "static_propagation_rms", "crack_start_error", "ring_period", "peak_displacement",
+            "peak_displacement_error", "steps", "wall")
     with open(path, "w") as f:
         f.write(",".join(keys) + "\n")
         for r in records:

@@ -131,5 +131,6 @@ def test_a_finished_run_leaves_no_checkpoint(tmp_path, monkeypatch):
         s = json.load(f)
     table = np.loadtxt(prefix + ".csv", delimiter=",", skiprows=1, ndmin=2)
     assert s["steps"] == O.iter
-    assert s["peak_load"] == pytest.approx(report.smoothed(table[:, 1]).max(), rel=1e-8)  # the CSV has 9 digits
+    peak = report.averaged(table[:, 1], report.ring_period(table)).max()
+    assert s["peak_load"] == pytest.approx(peak, rel=1e-8)  # the CSV has 9 digits
 

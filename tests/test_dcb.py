@@ -81,6 +81,60 @@ def test_a_run_is_compared_with_its_quasi_static_limit_by_interpolation():
     assert s["static_propagation_rms"] == pytest.approx(0.03, rel=1e-9)
 
 
+def _ringing(period=12.0, amplitude=0.05, n=3000, seed=1):
+    """A synthetic run table: a DCB's static curve (load linear in the displacement up to the
+    peak, where the first primary bond breaks and it falls 3%, then CBT's P ~ delta^-1/2), a small
+    ring of the *period* [samples] before it and a ring of *amplitude* (of the peak) starting at
+    the break, decaying over 10 periods, with noise. Returns (table, static load)."""
+    rng = np.random.default_rng(seed)
+    i = np.arange(n, dtype=float)
+    disp = 2.0 * i / n
+    broke = disp > 1.0
+    static = np.where(broke, 0.97 * 50.0 / np.sqrt(np.maximum(disp, 1.0)), 50.0 * disp)
+    ring = np.where(broke, amplitude * 50.0 * np.exp(-(i - n / 2) / (10 * period)), 0.004 * 50.0)
+    load = static + ring * np.sin(2 * math.pi * (i - n / 2) / period) + rng.normal(0, 0.01, n)
+    table = np.zeros((n, 12))
+    table[:, 0], table[:, 1], table[:, 4] = disp, load, broke
+    return table, static
+
+
+@pytest.mark.parametrize("period", [7.5, 15.0, 40.0])
+def test_ring_period_is_measured_from_the_load_before_the_first_primary_break(period):
+    """report.ring_period: the period of a ring of 0.4% of the load before the first primary break
+    (the rising load's quadratic trend removed) within 3%, whatever its length in samples."""
+    table, _ = _ringing(period)
+    assert report.ring_period(table) == pytest.approx(period, rel=0.03)
+
+
+def test_averaging_over_the_ring_leaves_the_static_peak():
+    """report.averaged: a ring of 8% of the peak set off by the break (where the static load falls
+    3%) puts the running median's peak 2% over the static one; the mean over RING_PERIODS periods
+    leaves at most 1 / (pi RING_PERIODS) of the ring (the bound of a ring starting inside the
+    window), against the static curve averaged alike (report.against_static's reference)."""
+    table, static = _ringing(16.0, 0.08)
+    period = report.ring_period(table)
+    assert report.smoothed(table[:, 1]).max() / static.max() - 1 > 0.02
+    ref = report.averaged(static, period).max()
+    assert 0 < report.averaged(table[:, 1], period).max() / ref - 1 < 0.08 / (math.pi * report.RING_PERIODS)
+
+
+@pytest.mark.slow
+def test_the_ring_is_the_specimens_not_the_rates():
+    """The ring a DCB slice's load shows before its first primary break has one period at two
+    loading rates (within 5%): a mode of the specimen, which a slower loading does not take away
+    (why report.averaged and the quasi-static checks average over it)."""
+    periods = []
+    for rate in (1.0, 0.5):
+        p = dcb.params("paper", layers=2, model_width=1.62e-3, rate=rate, damping=0.2, target=2.6e-3,
+                       interval=100, **{**SHORT, "model": "seven-bond"})
+        test = dcb.DCB(p)
+        rec = runner.Recorder(test, interval=p.interval, quiet=True)
+        runner.run()
+        periods.append(report.ring_period(rec.table))
+    assert periods[0] > report.SMOOTHING_WINDOW
+    assert periods[1] == pytest.approx(periods[0], rel=0.05)
+
+
 @pytest.mark.parametrize("layers", [2, 4])
 def test_tip_correction_puts_the_propagation_on_lefm(layers):
     """With every interface bond given eta G_c (``quasistatic.tip_energy_share``: Griffith's balance

@@ -7,7 +7,7 @@ its LEFM curves (``theory``: ``SBT`` and ``CBT``, ``delam.lefm``), its name and 
 import math
 
 import numpy as np
-from scipy.ndimage import median_filter
+from scipy.ndimage import median_filter, uniform_filter1d
 
 from delam import lefm, quasistatic
 
@@ -21,10 +21,61 @@ QUASI_STATIC_RATIO = 0.02
 SMOOTHING_WINDOW = 9
 
 
+#: Periods of the load's ring (``ring_period``) that ``averaged`` takes its running mean over. A
+#: ring that starts inside the window is averaged over part of it only: what it leaves is at most
+#: 1 / (pi RING_PERIODS) of its amplitude.
+RING_PERIODS = 2
+
+
 def smoothed(load, window=SMOOTHING_WINDOW):
     """Running median of the load over *window* samples (edges repeated): removes the one-sample
     spikes of the stress waves each brittle break sends to the load points, keeps the curve."""
     return median_filter(np.asarray(load, float), size=window, mode="nearest")
+
+
+def ring_period(table):
+    """Period [samples] of the ring in a run's load (a ``runner.Recorder`` table), measured in the
+    run: the strongest spectral line of the load's deviation from a quadratic trend in time over
+    the later half of the loading before the first primary break, at least three cycles long.
+
+    Each brittle break sets the specimen ringing about its new static state, its load points held
+    by the displacement control: the energy the break releases, not the loading rate, sets the
+    ring's amplitude, so a slower loading does not take it away. Its period is the specimen's
+    (the same at any rate), and the breaks of softening bonds before the peak already show it.
+    nan if that record is shorter than 4 ``SMOOTHING_WINDOW``."""
+    before = np.flatnonzero(table[:, 4] == 0)
+    if len(before) < 4 * SMOOTHING_WINDOW:
+        return math.nan
+    sel = before[len(before) // 2:]
+    t, y = np.arange(len(sel), dtype=float), table[sel, 1]
+    dev = y - np.polyval(np.polyfit(t, y, 2), t)
+    amp = np.abs(np.fft.rfft(dev * np.hanning(len(dev))))
+    cycles = np.arange(len(amp), dtype=float)  # cycles over the record
+    ok = np.flatnonzero(cycles >= 3)
+    if len(ok) == 0:
+        return math.nan
+    return len(dev) / cycles[ok[np.argmax(amp[ok])]]
+
+
+def averaged(load, period):
+    """A run's *load* [N] (one per sample) as the specimen carries it quasi-statically: the running
+    median (``smoothed``), then the running mean over ``RING_PERIODS`` periods of its ring (*period*
+    [samples], ``ring_period``), which averages the ring about the static state out. The median
+    alone where the period is nan or the mean's window not longer than the median's."""
+    load = smoothed(load)
+    if not math.isfinite(period) or RING_PERIODS * period <= SMOOTHING_WINDOW:
+        return load
+    return uniform_filter1d(load, size=int(round(RING_PERIODS * period)), mode="nearest")
+
+
+def static_curve(rows, disp):
+    """The load [N] of the quasi-static limit (``quasistatic.crack_growth`` *rows*) at the
+    load-point displacements *disp* [mm] under displacement control: linear in the displacement,
+    at the compliance of the crack state that holds there (the next critical state's), and
+    falling at each critical displacement; beyond the last state, at its compliance."""
+    s_disp, s_load = quasistatic.displacement_control(rows)
+    state = np.minimum(np.searchsorted(s_disp, disp), len(s_disp) - 1)
+    return np.asarray(disp, float) * s_load[state] / s_disp[state]
 
 
 def against_theory(theory, a_max, disp, load):
@@ -43,18 +94,24 @@ def against_theory(theory, a_max, disp, load):
                 peak_displacement_error=d_peak / (d_c * 1e3) - 1, propagation_rms=rms)
 
 
-def against_static(rows, disp, load):
+def against_static(rows, disp, load, period=math.nan):
     """A run's curve (*disp* [mm], *load* [N], as ``against_theory`` takes it) against its
     lattice's quasi-static limit, the ``quasistatic.crack_growth`` *rows*: the peak's deviation
     from the limit's peak, and the RMS deviation from the limit's displacement-control curve
     (interpolated between its critical states) for displacements from 1.3 x that at the run's
-    peak up to the limit's last state (nan if the curve ends before)."""
+    peak up to the limit's last state (nan if the curve ends before).
+
+    Where the run's load was ``averaged`` over its ring's *period* [samples], the limit's peak is
+    that of its own ``static_curve`` sampled at the run's samples and averaged alike: the mean
+    also rounds off the limit's sharp peak, and only the difference the run's inertia makes is
+    left. The median-only curve of the run (nan *period*) is compared with the limit's peak."""
     s_disp, s_load = quasistatic.displacement_control(rows)
     k = int(np.argmax(load))
     prop = (disp >= 1.3 * disp[k]) & (disp <= s_disp[-1])
     ref = np.interp(disp[prop], s_disp, s_load)
     rms = math.sqrt(np.mean((load[prop] / ref - 1) ** 2)) if np.any(prop) else math.nan
-    return dict(static_peak_error=load[k] / s_load.max() - 1, static_propagation_rms=rms)
+    peak = averaged(static_curve(rows, disp), period).max() if math.isfinite(period) else s_load.max()
+    return dict(static_peak_error=load[k] / peak - 1, static_propagation_rms=rms)
 
 
 def against_cbt(test, disp, load):
@@ -77,9 +134,12 @@ def kinetic_ratio(test, table):
 
 
 def summary(test, table, wall, steps):
-    """Peak (of the smoothed load), initial stiffness and propagation-branch RMS against CBT, the
-    kinetic ratio, *wall* time [s], *steps* and the model's size, as a dict."""
-    disp, load = table[:, 0], smoothed(table[:, 1])
+    """Peak (of the ring-averaged load, ``averaged``), initial stiffness and propagation-branch RMS
+    against CBT, the kinetic ratio, *wall* time [s], *steps* and the model's size, as a dict, with
+    the ring's period (``ring_period``, in samples and ``ring_seconds`` [s]) and the peak of the
+    running median alone (``peak_unaveraged`` [N]): what the ring adds to it."""
+    period = ring_period(table)
+    disp, load = table[:, 0], averaged(table[:, 1], period)
     s = against_cbt(test, disp, load)
     d_peak = s["peak_displacement"]
     early = (disp > 0.05 * d_peak) & (disp < 0.5 * d_peak)
@@ -87,7 +147,9 @@ def summary(test, table, wall, steps):
     return dict(s, stiffness=stiff, stiffness_error=stiff / (test.theory["CBT"].initial_stiffness / 1e3) - 1,
                 kinetic_ratio=kinetic_ratio(test, table), wall=wall, steps=steps,
                 particles=test.lam.n_particles, bonds=test.lam.n_bonds, name=test.name,
-                tolerance=getattr(test.p, "tolerance", None), tip_share=getattr(test, "eta", 1.0))
+                tolerance=getattr(test.p, "tolerance", None), tip_share=getattr(test, "eta", 1.0),
+                ring_period=period, ring_seconds=period * float(np.median(np.diff(table[:, 9]))),
+                peak_unaveraged=float(smoothed(table[:, 1]).max()))
 
 
 def _rms_text(rms):
@@ -103,8 +165,17 @@ def summary_line(s):
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
             f"propagation RMS {rms}, wall {s['wall']:.0f} s, {s['steps']} steps, "
-            f"{s['particles']} particles, {s['bonds']} bonds" + tip_text(s.get("tip_share", 1.0))
+            f"{s['particles']} particles, {s['bonds']} bonds" + ring_text(s) + tip_text(s.get("tip_share", 1.0))
             + control_text(s) + quasi_static_text(s))
+
+
+def ring_text(s):
+    """The ring's part of a summary line (``ring_period``): its period and the peak the running
+    median alone gives; empty where no period was measured."""
+    if not math.isfinite(s.get("ring_period", math.nan)):
+        return ""
+    return (f", load averaged over {RING_PERIODS} periods of its ring ({s['ring_period']:.1f} samples, "
+            f"{1e3 * s['ring_seconds']:.3g} ms; peak without: {s['peak_unaveraged']:.2f} N)")
 
 
 def tip_text(eta):
@@ -155,8 +226,8 @@ def plot(test, table, path):
     plt = _pyplot()
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     ax1.plot(table[:, 0], table[:, 1], "C3-", lw=0.5, alpha=0.4)
-    ax1.plot(table[:, 0], smoothed(table[:, 1]), "C3-", lw=1.4,
-             label=f"DEM ({test.p.model}, {test.p.layers} layers), running median")
+    ax1.plot(table[:, 0], averaged(table[:, 1], ring_period(table)), "C3-", lw=1.4,
+             label=f"DEM ({test.p.model}, {test.p.layers} layers), averaged over its ring")
     dmax = max(test.target, table[-1, 0] * 1e-3)
     for name, style in (("SBT", "k:"), ("CBT", "k--")):
         dd, pp, _ = lefm.branch(test.theory[name], test.crack_limit)

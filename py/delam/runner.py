@@ -104,10 +104,13 @@ class QuasiStaticCheck:
     once a primary bond has broken, whose load, the median of the last samples over
     ``report.SMOOTHING_WINDOW`` (the curve's own smoothing), is *drop* below
     its running maximum: softening bonds break before the peak and make smaller dips) and at
-    *after* evenly spaced displacements from there to the target. A check due while a primary
-    bond broke within that window waits for a window without one (at most one window more): the
-    median would mix two crack states, and the distance would depend on where in a crack jump
-    the sample fell. Each check costs one static solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
+    *after* evenly spaced displacements from there to the target. The load checked is averaged
+    over the ring the breaks set off (``window``, ``averaged_load``), as the reported curve is
+    (``report.averaged``): a slower loading would not take the ring away, so the controller must
+    not learn from it. A check due while a primary bond broke within that window waits for a
+    window without one (at most one window more): the mean would mix two crack states, and the
+    distance would depend on where in a crack jump the sample fell. Each check costs one static
+    solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
 
     COLUMNS = ("displacement", "load", "static", "failure_index", "distance")
 
@@ -121,13 +124,30 @@ class QuasiStaticCheck:
         # after the run has returned (the pause ends the step while the caller goes on)
         recorder.hooks.append(self.sample)
 
+    def window(self):
+        """Samples the check averages the load over: ``report.RING_PERIODS`` periods of the run's
+        ring (``report.ring_period`` of the record so far), at least ``report.SMOOTHING_WINDOW``."""
+        period = report.ring_period(self.recorder.table) if self.recorder.rows else math.nan
+        if not math.isfinite(period):
+            return report.SMOOTHING_WINDOW
+        return max(report.SMOOTHING_WINDOW, int(round(report.RING_PERIODS * period)))
+
+    def averaged_load(self, window):
+        """The load [N] of the last *window* samples as the run carries it quasi-statically, at the
+        current displacement: their running median's mean (``report.averaged``), scaled by the
+        displacement now over the samples' mean displacement (the crack state's load is linear in
+        it), so that the statics of this displacement compare with it."""
+        rows = np.array(self.recorder.rows[-(window + report.SMOOTHING_WINDOW):], float)
+        disp, load = rows[-window:, 0], report.smoothed(rows[:, 1])[-window:]
+        return float(load.mean() * self.test.displacement() * 1e3 / disp.mean())
+
     def sample(self):
         """Check now if the run is just past its peak or at the next check's displacement
         (the Recorder calls it after each row)."""
-        rows, window = self.recorder.rows, report.SMOOTHING_WINDOW
-        if len(rows) < window:
+        rows, median = self.recorder.rows, report.SMOOTHING_WINDOW
+        if len(rows) < median:
             return
-        load = float(np.median([r[1] for r in rows[-window:]]))
+        load = float(np.median([r[1] for r in rows[-median:]]))
         d = self.test.displacement() * 1e3
         self.highest = max(self.highest, load)
         due = ((self.next is None and load < (1 - self.drop) * self.highest and self.test.broken_counts()[0] > 0)
@@ -135,13 +155,14 @@ class QuasiStaticCheck:
         if not due:
             self.waited = 0
             return
-        # A primary break within the window: the median still mixes the loads before and after it,
+        # A primary break within the window: its mean still mixes the loads before and after it,
         # while the statics see the crack after it; wait (up to another window) for one crack state.
+        window = min(self.window(), len(rows))
         if rows[-window][4] != rows[-1][4] and self.waited < window:
             self.waited += 1
             return
         self.waited = 0
-        if not self.check(load):
+        if not self.check(self.averaged_load(window), window):
             return  # the statics of this crack state is singular: retried at the next sample
         if self.next is None:
             self.step = (self.test.target * 1e3 - d) / self.after
@@ -149,23 +170,26 @@ class QuasiStaticCheck:
         else:
             self.next += self.step
 
-    def check(self, load):
-        """One check at the current state, the run's *load* [N] against its statics: a row; False
-        (no row) if the statics of this crack state has a mechanism (``quasistatic.distance``)."""
-        out = self.measure(load)
+    def check(self, load, window):
+        """One check at the current state, the run's *load* [N] (averaged over the last *window*
+        samples) against its statics: a row; False (no row) if the statics of this crack state has
+        a mechanism (``quasistatic.distance``)."""
+        out = self.measure(load, window)
         if not math.isfinite(out["distance"]):
             self.singular += 1
             return False
         self.rows.append(tuple(float(out[c]) for c in self.COLUMNS))
         return True
 
-    def measure(self, load=None):
-        """``quasistatic.distance`` now, for *load* [N] (the median of the recorder's last
-        ``report.SMOOTHING_WINDOW`` samples if None); the controller, if any, calibrates on it."""
+    def measure(self, load=None, window=None):
+        """``quasistatic.distance`` now, for *load* [N] averaged over the last *window* samples
+        (``averaged_load`` over ``window()`` samples if None); the controller, if any, calibrates
+        on it."""
         from delam import quasistatic
-        window = report.SMOOTHING_WINDOW
+        if window is None:
+            window = min(self.window(), len(self.recorder.rows))
         if load is None:
-            load = float(np.median([r[1] for r in self.recorder.rows[-window:]]))
+            load = self.averaged_load(window)
         out = quasistatic.distance(self.test, load)
         if self.controller is not None and math.isfinite(out["distance"]):
             self.controller.calibrate(out, window * self.recorder.interval)
@@ -407,7 +431,7 @@ def attach(test, prefix, quiet=False, checkpoint=300.0):
         controller = LoadingController(test, p.tolerance)
     check = QuasiStaticCheck(test, rec, controller=controller)
     if controller is not None:
-        controller.on_check.append(lambda: check.measure(test.load()))
+        controller.on_check.append(lambda: check.measure(test.load(), report.SMOOTHING_WINDOW))
     return rec, check, controller, Checkpoint(test, rec, prefix, checkpoint, check, controller)
 
 
