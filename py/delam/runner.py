@@ -107,10 +107,10 @@ class QuasiStaticCheck:
     *after* evenly spaced displacements from there to the target. The load checked is averaged
     over the ring the breaks set off (``window``, ``averaged_load``), as the reported curve is
     (``report.averaged``): a slower loading would not take the ring away, so the controller must
-    not learn from it. A check due while a primary bond broke within that window waits for a
-    window without one (at most one window more): the mean would mix two crack states, and the
-    distance would depend on where in a crack jump the sample fell. Each check costs one static
-    solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
+    not learn from it. A check due while a primary bond broke within that window averages over
+    the samples since that break if they span a period of the ring, and else waits for that (at
+    most four windows): the mean would mix crack states, and the distance would depend on where
+    in a crack jump the sample fell. Each check costs one static solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
 
     COLUMNS = ("displacement", "load", "static", "failure_index", "distance")
 
@@ -155,12 +155,18 @@ class QuasiStaticCheck:
         if not due:
             self.waited = 0
             return
-        # A primary break within the window: its mean still mixes the loads before and after it,
-        # while the statics see the crack after it; wait (up to another window) for one crack state.
+        # A primary break within the window: its mean would mix the loads before and after it,
+        # while the statics see the crack after it. Average over the samples since the last one
+        # if they span a period of the ring at least (its mean is then the static state's); else
+        # wait for that, up to 4 windows (a fast-growing crack), then take the whole window.
         window = min(self.window(), len(rows))
-        if rows[-window][4] != rows[-1][4] and self.waited < window:
+        least = max(report.SMOOTHING_WINDOW, window // report.RING_PERIODS)
+        same = next((k for k in range(1, window + 1) if rows[-k][4] != rows[-1][4]), window + 1) - 1
+        if same < least and self.waited < 4 * window:
             self.waited += 1
             return
+        if same >= least:
+            window = same
         self.waited = 0
         if not self.check(self.averaged_load(window), window):
             return  # the statics of this crack state is singular: retried at the next sample
