@@ -58,25 +58,14 @@ def cost(prefix, desc):
 
 
 def evaluate(p, cbt, prefix, desc, rows):
-    """The run's figures against *cbt* (its ``dcb.dcb_theory``) and against the quasi-static *rows*."""
+    """The run's figures against *cbt* (its ``dcb.dcb_theory``) and against the quasi-static *rows*
+    (``report.run_against_static``; a DCB's limit needs no geometric stiffening)."""
     table = np.loadtxt(prefix + ".csv", delimiter=",", skiprows=1, ndmin=2)
-    period = report.ring_period(table)
-    disp, load = table[:, 0], report.averaged(table[:, 1], period)
+    static = report.run_against_static(None, rows, table)
+    disp, load = table[:, 0], report.averaged(table[:, 1], static["ring_period"])
     steps, wall = cost(prefix, desc)
-    return dict(report.against_theory(cbt, p.length, disp, load), **report.against_static(rows, disp, load, period),
-                crack_start_error=crack_start(table) / first_primary(rows) - 1, ring_period=period,
-                steps=steps, wall=wall, curve=(disp, load))
-
-
-def crack_start(table):
-    """Load-point displacement [mm] of a run's first primary break (the first sample that has one)."""
-    broke = np.flatnonzero(table[:, 4] > 0)
-    return table[broke[0], 0] if len(broke) else math.nan
-
-
-def first_primary(rows):
-    """Load-point displacement [mm] of the quasi-static limit's first primary break."""
-    return rows[np.flatnonzero(rows[:, 3] > 0)[0], 0]
+    return dict(report.against_theory(cbt, p.length, disp, load), **static, steps=steps, wall=wall,
+                curve=(disp, load))
 
 
 def main():

@@ -118,6 +118,22 @@ def test_averaging_over_the_ring_leaves_the_static_peak():
     assert 0 < report.averaged(table[:, 1], period).max() / ref - 1 < 0.08 / (math.pi * report.RING_PERIODS)
 
 
+def test_a_ringing_run_against_its_limit():
+    """report.run_against_static: the synthetic run's first primary break at the limit's (+0.1%),
+    its ring-averaged peak within the ring's bound over the limit's critical states (averaged
+    alike), and a limit stiffened by 2% (a test's elastica) read 2% lower."""
+    table, _ = _ringing(16.0, 0.08)
+    d = np.r_[1.0, np.arange(1.01, 2.0, 0.01)]
+    rows = np.column_stack([d, np.where(d > 1.0, 0.97 * 50.0 / np.sqrt(d), 50.0), np.zeros_like(d),
+                            np.ones_like(d), np.zeros_like(d), np.zeros_like(d)])
+    s = report.run_against_static(None, rows, table)
+    assert s["crack_start_error"] == pytest.approx(0, abs=1e-3)
+    assert 0 < s["static_peak_error"] < 0.08 / (math.pi * report.RING_PERIODS)
+    stiff = report.against_static(rows, table[:, 0], report.averaged(table[:, 1], s["ring_period"]),
+                                  s["ring_period"], np.full(len(table), 1.02))
+    assert 1 + stiff["static_peak_error"] == pytest.approx((1 + s["static_peak_error"]) / 1.02, rel=1e-12)
+
+
 @pytest.mark.slow
 def test_the_ring_is_the_specimens_not_the_rates():
     """The ring a DCB slice's load shows before its first primary break has one period at two

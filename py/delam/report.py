@@ -94,7 +94,19 @@ def against_theory(theory, a_max, disp, load):
                 peak_displacement_error=d_peak / (d_c * 1e3) - 1, propagation_rms=rms)
 
 
-def against_static(rows, disp, load, period=math.nan):
+def limit_stiffening(test, disp):
+    """The factor on the linear quasi-static limit's load at the load-point displacements *disp*
+    [mm] for the geometric stiffening of the test's beam (its ``geometric_stiffening``, the
+    elastica: ELS, FRMM, ENF), which the DEM has and linear statics has not; ones for a test
+    without one (the DCB's arms turn too little)."""
+    disp = np.asarray(disp, float)
+    if not hasattr(test, "geometric_stiffening"):
+        return np.ones_like(disp)
+    at = np.linspace(0.0, max(float(disp.max()), 1e-9), 41)
+    return np.interp(disp, at, [test.geometric_stiffening(d * 1e-3) if d > 0 else 1.0 for d in at])
+
+
+def against_static(rows, disp, load, period=math.nan, stiffening=None):
     """A run's curve (*disp* [mm], *load* [N], as ``against_theory`` takes it) against its
     lattice's quasi-static limit, the ``quasistatic.crack_growth`` *rows*: the peak's deviation
     from the limit's peak, and the RMS deviation from the limit's displacement-control curve
@@ -104,14 +116,45 @@ def against_static(rows, disp, load, period=math.nan):
     Where the run's load was ``averaged`` over its ring's *period* [samples], the limit's peak is
     that of its own ``static_curve`` sampled at the run's samples and averaged alike: the mean
     also rounds off the limit's sharp peak, and only the difference the run's inertia makes is
-    left. The median-only curve of the run (nan *period*) is compared with the limit's peak."""
+    left. The median-only curve of the run (nan *period*) is compared with the limit's peak.
+    *stiffening*: a factor on the limit's load at each of the run's samples (``limit_stiffening``),
+    or None (ones)."""
     s_disp, s_load = quasistatic.displacement_control(rows)
+    g = np.ones(len(disp)) if stiffening is None else np.asarray(stiffening, float)
     k = int(np.argmax(load))
     prop = (disp >= 1.3 * disp[k]) & (disp <= s_disp[-1])
-    ref = np.interp(disp[prop], s_disp, s_load)
+    ref = np.interp(disp[prop], s_disp, s_load) * g[prop]
     rms = math.sqrt(np.mean((load[prop] / ref - 1) ** 2)) if np.any(prop) else math.nan
-    peak = averaged(static_curve(rows, disp), period).max() if math.isfinite(period) else s_load.max()
+    if math.isfinite(period):
+        peak = averaged(static_curve(rows, disp) * g, period).max()
+    else:
+        peak = (s_load * np.interp(s_disp, disp, g)).max()
     return dict(static_peak_error=load[k] / peak - 1, static_propagation_rms=rms)
+
+
+def run_against_static(test, rows, table):
+    """A DEM run of *test* (its ``runner.Recorder`` *table*) against the lattice's quasi-static
+    limit (``crack_growth`` *rows*): ``against_static`` of its ring-averaged load, the limit
+    stiffened as the test's beam (``limit_stiffening``; not if *test* is None), with
+    ``crack_start_error`` (the displacement of its first primary break over the limit's, less 1)
+    and ``ring_period``."""
+    period = ring_period(table)
+    disp = table[:, 0]
+    g = None if test is None else limit_stiffening(test, disp)
+    out = against_static(rows, disp, averaged(table[:, 1], period), period, g)
+    broke, first = np.flatnonzero(table[:, 4] > 0), np.flatnonzero(rows[:, 3] > 0)
+    start = disp[broke[0]] / rows[first[0], 0] - 1 if len(broke) and len(first) else math.nan
+    return dict(out, crack_start_error=start, ring_period=period)
+
+
+def run_against_static_line(test, s):
+    """One line of ``run_against_static``'s dict *s*."""
+    return (f"{test.name} run against its quasi-static limit: peak {100 * s['static_peak_error']:+.1f}% (load "
+            f"averaged over its ring, {s['ring_period']:.1f} samples, and the limit alike), propagation RMS "
+            + (f"{100 * s['static_propagation_rms']:.1f}%" if math.isfinite(s["static_propagation_rms"])
+               else "n/a (the run ends before 1.3 x its peak displacement)")
+            + ", first primary break at "
+            f"{100 * s['crack_start_error']:+.1f}% of the limit's displacement")
 
 
 def against_cbt(test, disp, load):
