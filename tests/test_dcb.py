@@ -106,6 +106,19 @@ def test_ring_period_is_measured_from_the_load_before_the_first_primary_break(pe
     assert report.ring_period(table) == pytest.approx(period, rel=0.03)
 
 
+def test_a_load_without_a_ring_has_no_ring_period():
+    """report.ring_period: a rising load with a cubic trend, steps (breaks of softening bonds) and
+    noise but no ring has no spectral line, and no period (nan), so the load is not averaged."""
+    rng = np.random.default_rng(2)
+    n = 3000
+    disp = np.linspace(0, 1.0, n)
+    load = 50 * disp + 8 * disp ** 3 - 0.3 * np.cumsum(rng.random(n) < 0.003) + rng.normal(0, 0.01, n)
+    table = np.zeros((n, 12))
+    table[:, 0], table[:, 1] = disp, load
+    assert math.isnan(report.ring_period(table))
+    assert np.array_equal(report.averaged(load, report.ring_period(table)), report.smoothed(load))
+
+
 def test_averaging_over_the_ring_leaves_the_static_peak():
     """report.averaged: a ring of 8% of the peak set off by the break (where the static load falls
     3%) puts the running median's peak 2% over the static one; the mean over RING_PERIODS periods

@@ -42,7 +42,8 @@ def ring_period(table):
     by the displacement control: the energy the break releases, not the loading rate, sets the
     ring's amplitude, so a slower loading does not take it away. Its period is the specimen's
     (the same at any rate), and the breaks of softening bonds before the peak already show it.
-    nan if that record is shorter than 4 ``SMOOTHING_WINDOW``."""
+    nan if that record is shorter than 4 ``SMOOTHING_WINDOW``, or if the strongest line is the
+    band's edge (a spectrum falling from its longest periods is the trend's remnant, not a ring)."""
     before = np.flatnonzero(table[:, 4] == 0)
     if len(before) < 4 * SMOOTHING_WINDOW:
         return math.nan
@@ -52,9 +53,12 @@ def ring_period(table):
     amp = np.abs(np.fft.rfft(dev * np.hanning(len(dev))))
     cycles = np.arange(len(amp), dtype=float)  # cycles over the record
     ok = np.flatnonzero(cycles >= 3)
-    if len(ok) == 0:
+    if len(ok) < 3:
         return math.nan
-    return len(dev) / cycles[ok[np.argmax(amp[ok])]]
+    k = ok[np.argmax(amp[ok])]
+    if k in (ok[0], ok[-1]):  # strongest at the band's edge: the trend's remnant, no line (no ring)
+        return math.nan
+    return len(dev) / cycles[k]
 
 
 def averaged(load, period):

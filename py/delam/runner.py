@@ -110,7 +110,8 @@ class QuasiStaticCheck:
     not learn from it. A check due while a primary bond broke within that window averages over
     the samples since that break if they span a period of the ring, and else waits for that (at
     most four windows): the mean would mix crack states, and the distance would depend on where
-    in a crack jump the sample fell. Each check costs one static solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
+    in a crack jump the sample fell. Where the run shows no ring (``report.ring_period`` nan) the
+    load is the last ``report.SMOOTHING_WINDOW`` samples' median, after at most one window's wait. Each check costs one static solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
 
     COLUMNS = ("displacement", "load", "static", "failure_index", "distance")
 
@@ -159,16 +160,24 @@ class QuasiStaticCheck:
         # while the statics see the crack after it. Average over the samples since the last one
         # if they span a period of the ring at least (its mean is then the static state's); else
         # wait for that, up to 4 windows (a fast-growing crack), then take the whole window.
+        # Without a ring (no period measured) the window is the median's: wait up to one window
+        # for one without a primary break, then check on the median.
         window = min(self.window(), len(rows))
-        least = max(report.SMOOTHING_WINDOW, window // report.RING_PERIODS)
-        same = next((k for k in range(1, window + 1) if rows[-k][4] != rows[-1][4]), window + 1) - 1
-        if same < least and self.waited < 4 * window:
-            self.waited += 1
-            return
-        if same >= least:
-            window = same
+        if window <= median:
+            if rows[-window][4] != rows[-1][4] and self.waited < window:
+                self.waited += 1
+                return
+        else:
+            least = max(median, window // report.RING_PERIODS)
+            same = next((k for k in range(1, window + 1) if rows[-k][4] != rows[-1][4]), window + 1) - 1
+            if same < least and self.waited < 4 * window:
+                self.waited += 1
+                return
+            if same >= least:
+                window = same
+            load = self.averaged_load(window)
         self.waited = 0
-        if not self.check(self.averaged_load(window), window):
+        if not self.check(load, window):
             return  # the statics of this crack state is singular: retried at the next sample
         if self.next is None:
             self.step = (self.test.target * 1e3 - d) / self.after
@@ -194,7 +203,9 @@ class QuasiStaticCheck:
         from delam import quasistatic
         if window is None:
             window = min(self.window(), len(self.recorder.rows))
-        if load is None:
+        if load is None and window <= report.SMOOTHING_WINDOW:  # no ring: the median
+            load = float(np.median([r[1] for r in self.recorder.rows[-window:]]))
+        elif load is None:
             load = self.averaged_load(window)
         out = quasistatic.distance(self.test, load)
         if self.controller is not None and math.isfinite(out["distance"]):
