@@ -121,14 +121,22 @@ class QuasiStaticCheck:
         self.rows, self.highest, self.waited = [], 0.0, 0  # waited: samples a due check has waited
         self.singular = 0  # checks left out: the statics of their crack state had a mechanism
         self.next = self.step = None  # displacement of the next check and the spacing of the later ones [mm]
+        self._period = None  # the ring's period [samples], kept once its record is complete (window)
         # on the recorder's samples, before its pause at the target: a PyRunner after it could run
         # after the run has returned (the pause ends the step while the caller goes on)
         recorder.hooks.append(self.sample)
 
     def window(self):
         """Samples the check averages the load over: ``report.RING_PERIODS`` periods of the run's
-        ring (``report.ring_period`` of the record so far), at least ``report.SMOOTHING_WINDOW``."""
-        period = report.ring_period(self.recorder.table) if self.recorder.rows else math.nan
+        ring (``report.ring_period`` of the record so far), at least ``report.SMOOTHING_WINDOW``.
+        Once a primary bond has broken the record it is measured on is complete, and the period
+        is kept (a check may ask at every sample while it waits)."""
+        rows = self.recorder.rows
+        period = self._period
+        if period is None:
+            period = report.ring_period(self.recorder.table) if rows else math.nan
+            if rows and rows[-1][4] > 0:
+                self._period = period
         if not math.isfinite(period):
             return report.SMOOTHING_WINDOW
         return max(report.SMOOTHING_WINDOW, int(round(report.RING_PERIODS * period)))
@@ -137,7 +145,10 @@ class QuasiStaticCheck:
         """The load [N] of the last *window* samples as the run carries it quasi-statically, at the
         current displacement: their running median's mean (``report.averaged``), scaled by the
         displacement now over the samples' mean displacement (the crack state's load is linear in
-        it), so that the statics of this displacement compare with it."""
+        it), so that the statics of this displacement compare with it. Without a ring (*window*
+        not longer than ``report.SMOOTHING_WINDOW``) the median of the last *window* samples."""
+        if window <= report.SMOOTHING_WINDOW:
+            return float(np.median([r[1] for r in self.recorder.rows[-window:]]))
         rows = np.array(self.recorder.rows[-(window + report.SMOOTHING_WINDOW):], float)
         disp, load = rows[-window:, 0], report.smoothed(rows[:, 1])[-window:]
         return float(load.mean() * self.test.displacement() * 1e3 / disp.mean())
@@ -175,9 +186,8 @@ class QuasiStaticCheck:
                 return
             if same >= least:
                 window = same
-            load = self.averaged_load(window)
         self.waited = 0
-        if not self.check(load, window):
+        if not self.check(self.averaged_load(window), window):
             return  # the statics of this crack state is singular: retried at the next sample
         if self.next is None:
             self.step = (self.test.target * 1e3 - d) / self.after
@@ -203,9 +213,7 @@ class QuasiStaticCheck:
         from delam import quasistatic
         if window is None:
             window = min(self.window(), len(self.recorder.rows))
-        if load is None and window <= report.SMOOTHING_WINDOW:  # no ring: the median
-            load = float(np.median([r[1] for r in self.recorder.rows[-window:]]))
-        elif load is None:
+        if load is None:
             load = self.averaged_load(window)
         out = quasistatic.distance(self.test, load)
         if self.controller is not None and math.isfinite(out["distance"]):
