@@ -36,17 +36,23 @@ namespace {
 	}
 }
 
-const char* LatticeIntegrator::unsupported() const
+const char* LatticeIntegrator::unsupported()
 {
 	if (scene->isPeriodic) return "a periodic cell";
 	if (densityScaling) return "density scaling";
 #ifdef YADE_BODY_CALLBACK
 	if (not callbacks.empty()) return "body callbacks";
 #endif
-	// every step, since a body's flags may change between steps
-	for (const auto& b : scene->bodies->body)
-		if (b and (not b->isStandalone() or b->isAspherical())) return "clumps or aspherical bodies";
-	return nullptr;
+	// The bodies' own flags: scanned when the container's size changes (a clump adds its own body) or while such a body was
+	// seen; otherwise read in the last step's loop, which visits every body anyway (a second pass cost 5% of a lattice's step).
+	const auto& bodies = scene->bodies->body;
+	if (bodies.size() != checkedBodies or otherBodies) {
+		otherBodies = false;
+		for (const auto& b : bodies)
+			otherBodies = otherBodies or (b and not supported(*b));
+		checkedBodies = bodies.size();
+	}
+	return otherBodies ? "clumps or aspherical bodies" : nullptr;
 }
 
 void LatticeIntegrator::action()
@@ -76,11 +82,14 @@ void LatticeIntegrator::integrate()
 	const bool  hasGravity = gravity != Vector3r::Zero();
 	const bool  energy     = scene->trackEnergy;
 	Real        maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
-#pragma omp parallel for schedule(static) reduction(max : maxDisp) reduction(+ : dissipated, kinTrans, kinRot, gravityWork)
+	bool        other = false;
+#pragma omp parallel for schedule(static) reduction(max : maxDisp) reduction(+ : dissipated, kinTrans, kinRot, gravityWork) reduction(|| : other)
 	for (long id = 0; id < n; id++) {
 		ParallelBondEngine::prefetchState(bodies, id);
 		const Body* b = bodies[id].get();
-		if (not b or ((mask > 0) and not b->maskCompatible(mask))) continue;
+		if (not b) continue;
+		other = other or not supported(*b);
+		if ((mask > 0) and not b->maskCompatible(mask)) continue;
 #ifdef YADE_MPI
 		if (scene->subdomain != b->subdomain or b->getIsSubdomain() or b->getIsFluidDomainBbox()) continue;
 #endif
@@ -126,6 +135,7 @@ void LatticeIntegrator::integrate()
 		}
 	}
 	maxVelocitySq = maxDisp;
+	otherBodies   = other; // for the next step's check
 	if (energy) {
 		if (damped) scene->energy->add(dissipated, "nonviscDamp", nonviscDampIx, /*non-incremental*/ false);
 		if (not kinSplit) scene->energy->add(kinTrans + kinRot, "kinetic", kinEnergyIx, /*non-incremental*/ true);

@@ -7,8 +7,12 @@ namespace yade {
 
 class LatticeIntegrator : public NewtonIntegrator {
 	// Why the fast loop cannot take this step, or nullptr: a case it leaves to NewtonIntegrator's own loop.
-	const char* unsupported() const;
+	const char* unsupported();
 	void        integrate(); // the fast loop
+	// Whether the fast loop integrates this body: a standalone sphere (not a clump or its member, not aspherical).
+	static bool supported(const Body& b) { return b.isStandalone() and not b.isAspherical(); }
+	size_t      checkedBodies = size_t(-1); // size of the body container at the last full scan of the flags
+	bool        otherBodies   = false;      // a body the fast loop does not integrate was seen
 
 public:
 	void action() override;
@@ -16,7 +20,7 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS(LatticeIntegrator,NewtonIntegrator,
 		"NewtonIntegrator's leap-frog (the same translation, Cundall's local damping of the accelerations, :yref:`blockedDOFs<State.blockedDOFs>`, gravity and spherical rotation) in one flat loop over the bodies, for a scene of spheres such as a bonded lattice: the particles' :yref:`State` objects are fetched ahead (each is two pointers away), the damping's signs are taken without branches and a small rotation increment's quaternion comes from its series (error far below rounding), so the results equal NewtonIntegrator's to rounding at a fraction of its cost. "
 		"Every attribute is NewtonIntegrator's and means the same; a collider reads :yref:`maxVelocitySq<NewtonIntegrator.maxVelocitySq>` as from NewtonIntegrator.\n\n"
-		"A step it does not cover falls back to NewtonIntegrator's own loop, with the same result: a periodic cell, clumps, an :yref:`aspherical<Body.aspherical>` body, density scaling or body callbacks. With :yref:`O.trackEnergy<Omega.trackEnergy>` it adds NewtonIntegrator's energy terms (kinetic, ``nonviscDamp``, ``gravWork``), each summed over the bodies once per step. :yref:`fallbacks<LatticeIntegrator.fallbacks>` counts those steps.",
+		"A step it does not cover falls back to NewtonIntegrator's own loop, with the same result: a periodic cell, clumps, an :yref:`aspherical<Body.aspherical>` body, density scaling or body callbacks. The bodies' flags are read in each step's own loop, for the next step: a clump is noticed at once (it adds a body), a body made :yref:`aspherical<Body.aspherical>` without adding one from the step after its first. With :yref:`O.trackEnergy<Omega.trackEnergy>` it adds NewtonIntegrator's energy terms (kinetic, ``nonviscDamp``, ``gravWork``), each summed over the bodies once per step. :yref:`fallbacks<LatticeIntegrator.fallbacks>` counts those steps.",
 		((long,fallbacks,0,Attr::readonly,"Steps integrated by NewtonIntegrator's own loop, because of a case the fast loop does not cover (see the class description) [-]."))
 	);
 	// clang-format on

@@ -347,7 +347,7 @@ void ParallelBondEngine::action()
 
 // The bonds of one chunk; returns how many were dropped. Compiled twice, for baseline x86-64 and for x86-64-v3 (AVX2, FMA),
 // the one for the machine chosen at load time: YADE's own build is baseline.
-[[gnu::target_clones("arch=x86-64-v3", "default")]] long ParallelBondEngine::chunk(size_t c, Real dt, Energies& e)
+[[gnu::target_clones("arch=x86-64-v3", "default"), gnu::flatten]] long ParallelBondEngine::chunk(size_t c, Real dt, Energies& e)
 {
 	const Chunk& ch = chunks[c];
 	Accumulator  acc { &chunkForce[ch.offset], &chunkTorque[ch.offset] };
