@@ -113,8 +113,9 @@ file(GLOB DELAM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/pkg/*.cpp)
 add_library(delam SHARED ${DELAM_SOURCES})
 target_include_directories(delam SYSTEM PRIVATE ${_inc})
 target_compile_definitions(delam PRIVATE ${YADE_DEFINITIONS})
-# -g: symbols and lines for profilers (perf); the code is the same as without
-target_compile_options(delam PRIVATE -Wall -Wextra -Wno-unused-parameter -g)
+# -g: symbols and lines for profilers (perf); the code is the same as without. -fno-math-errno: a square root is one
+# instruction, which the bond loop's vectorised kinematics need (errno is never read)
+target_compile_options(delam PRIVATE -Wall -Wextra -Wno-unused-parameter -g -fno-math-errno)
 target_link_libraries(delam PRIVATE Eigen3::Eigen -L${YADE_LIBDIR} yade)
 if("OPENMP" IN_LIST YADE_FEATURES)
   target_link_libraries(delam PRIVATE OpenMP::OpenMP_CXX)

@@ -44,7 +44,7 @@ void ParallelBondEngine::gather(size_t nBodies)
 	}
 }
 
-// Add the chunks' forces and torques to the scene, in chunk order, and zero them for the next step. Each particle's sum is
+// Add the chunks' forces and torques to the scene, in chunk order (each chunk zeroes its own at its start). Each particle's sum is
 // added by one thread straight into the container's total (which its sync() keeps): no per-thread copies to merge.
 void ParallelBondEngine::scatter(size_t nBodies)
 {
@@ -57,7 +57,6 @@ void ParallelBondEngine::scatter(size_t nBodies)
 		for (size_t k = scatterStart[id]; k < scatterStart[id + 1]; k++) {
 			f += chunkForce[scatterIndex[k]];
 			t += chunkTorque[scatterIndex[k]];
-			chunkForce[scatterIndex[k]] = chunkTorque[scatterIndex[k]] = Vector3r::Zero();
 		}
 		scene->forces.addForceUnsynced(id, f);
 		scene->forces.addTorqueUnsynced(id, t);
@@ -144,25 +143,58 @@ YADE_BOND_INLINE bool ParallelBondEngine::computed(size_t b) const
 	return p1.here and p2.here and (p1.own or p2.own);
 }
 
-// Normal, penetration and shear increment as Ig2_Sphere_Sphere_ScGeom (avoidGranularRatcheting=False). The contact
-// point lies on the normal, arm1 from centre 1 and arm2 from centre 2, so that every omega x arm is a multiple of omega x n.
-YADE_BOND_INLINE ParallelBondEngine::Kinematics ParallelBondEngine::kinematics(size_t b, Real dt) const
+// Normal, penetration and shear increment as Ig2_Sphere_Sphere_ScGeom (avoidGranularRatcheting=False), for the n bonds from
+// first on. The contact point lies on the normal, arm1 from centre 1 and arm2 from centre 2, so that every omega x arm is a
+// multiple of omega x n. Written over plain arrays (a particle's state read at its offset in the gathered array) so that the
+// compiler vectorises the loop: each bond's normal needs a square root and a division, the slowest steps of the bond.
+YADE_BOND_INLINE void ParallelBondEngine::kinematics(size_t first, size_t n, Real dt, KinematicsBlock& k) const
 {
-	const Particle& p1 = particles[id1[b]];
-	const Particle& p2 = particles[id2[b]];
-	Kinematics      k;
-	const Vector3r  d    = p2.pos - p1.pos;
-	const Real      dist = d.norm();
-	k.normal             = d * (1 / dist);
-	k.penetration        = radius1[b] + radius2[b] - dist;
-	k.arm1               = radius1[b] - 0.5 * k.penetration;
-	k.arm2               = radius2[b] - 0.5 * k.penetration;
-	// rotation of the contact frame since the last step, to carry the shear force along
-	k.orthonormalAxis       = normal[b].cross(k.normal);
-	k.twistAxis             = (dt * 0.5 * normal[b].dot(p1.angVel + p2.angVel)) * normal[b];
-	const Vector3r relative = (p2.vel - p1.vel) - (k.arm2 * p2.angVel + k.arm1 * p1.angVel).cross(k.normal);
-	k.shearIncrement        = (relative - k.normal.dot(relative) * k.normal) * dt;
-	return k;
+	constexpr long stride = sizeof(Particle) / sizeof(Real);
+	static_assert(sizeof(Particle) % sizeof(Real) == 0, "the gathered particles are read as an array of Real");
+	const Real* pos    = particles[0].pos.data();
+	const Real* vel    = particles[0].vel.data();
+	const Real* angVel = particles[0].angVel.data();
+	const Real* old    = normal[0].data();
+	const int*  i1     = &id1[first];
+	const int*  i2     = &id2[first];
+	const Real* r1     = &radius1[first];
+	const Real* r2     = &radius2[first];
+	const Real  halfDt = 0.5 * dt;
+#pragma omp simd
+	for (size_t i = 0; i < n; i++) {
+		const long a = i1[i] * stride, b = i2[i] * stride, o = 3 * long(first + i);
+		const Real dx = pos[b] - pos[a], dy = pos[b + 1] - pos[a + 1], dz = pos[b + 2] - pos[a + 2];
+		const Real dist = std::sqrt(dx * dx + dy * dy + dz * dz), inv = 1 / dist;
+		const Real nx = dx * inv, ny = dy * inv, nz = dz * inv;
+		const Real penetration = r1[i] + r2[i] - dist;
+		const Real arm1 = r1[i] - 0.5 * penetration, arm2 = r2[i] - 0.5 * penetration;
+		// rotation of the contact frame since the last step, to carry the shear force along
+		const Real mx = old[o], my = old[o + 1], mz = old[o + 2];
+		k.ox[i]         = my * nz - mz * ny;
+		k.oy[i]         = mz * nx - mx * nz;
+		k.oz[i]         = mx * ny - my * nx;
+		const Real wx = angVel[a] + angVel[b], wy = angVel[a + 1] + angVel[b + 1], wz = angVel[a + 2] + angVel[b + 2];
+		const Real twist = halfDt * (mx * wx + my * wy + mz * wz);
+		k.tx[i]          = twist * mx;
+		k.ty[i]          = twist * my;
+		k.tz[i]          = twist * mz;
+		// relative velocity at the contact point: (v2 - v1) - (arm2 w2 + arm1 w1) x n
+		const Real ax = arm2 * angVel[b] + arm1 * angVel[a], ay = arm2 * angVel[b + 1] + arm1 * angVel[a + 1],
+		           az = arm2 * angVel[b + 2] + arm1 * angVel[a + 2];
+		const Real ux = (vel[b] - vel[a]) - (ay * nz - az * ny);
+		const Real uy = (vel[b + 1] - vel[a + 1]) - (az * nx - ax * nz);
+		const Real uz = (vel[b + 2] - vel[a + 2]) - (ax * ny - ay * nx);
+		const Real un = nx * ux + ny * uy + nz * uz;
+		k.sx[i]          = (ux - un * nx) * dt;
+		k.sy[i]          = (uy - un * ny) * dt;
+		k.sz[i]          = (uz - un * nz) * dt;
+		k.nx[i]          = nx;
+		k.ny[i]          = ny;
+		k.nz[i]          = nz;
+		k.penetration[i] = penetration;
+		k.arm1[i]        = arm1;
+		k.arm2[i]        = arm2;
+	}
 }
 
 // Rotation of particle 1 relative to particle 2 since bonding, split into bending (vector) and twist, as ScGeom6D.
@@ -313,7 +345,10 @@ void ParallelBondEngine::action()
 	const Real            dt = scene->dt;
 	std::vector<Energies> energies(chunks.size());
 	std::vector<long>     dropped(chunks.size(), 0);
-#pragma omp parallel for schedule(dynamic, 1)
+	// Static: each thread takes the same chunks every step, and so the same bonds and nearly the same particles as its share of
+	// gather, scatter and the integrator; their memory stays in its core's cache instead of passing between the cores (on a
+	// small lattice, whose arrays fit in a core's cache, that traffic cost more than the second thread gave).
+#pragma omp parallel for schedule(static)
 	for (long c = 0; c < long(chunks.size()); c++) {
 		Energies e; // local: the chunks' entries share cache lines
 		dropped[c]  = chunk(c, dt, e);
@@ -349,28 +384,30 @@ void ParallelBondEngine::action()
 // the one for the machine chosen at load time: YADE's own build is baseline.
 [[gnu::target_clones("arch=x86-64-v3", "default"), gnu::flatten]] long ParallelBondEngine::chunk(size_t c, Real dt, Energies& e)
 {
-	const Chunk& ch = chunks[c];
-	Accumulator  acc { &chunkForce[ch.offset], &chunkTorque[ch.offset] };
+	const Chunk& ch  = chunks[c];
+	const size_t end = (size_t(c) + 1 < chunks.size()) ? chunks[c + 1].offset : chunkForce.size();
+	std::fill(chunkForce.begin() + ch.offset, chunkForce.begin() + end, Vector3r::Zero()); // by the thread that adds to them
+	std::fill(chunkTorque.begin() + ch.offset, chunkTorque.begin() + end, Vector3r::Zero());
+	Accumulator acc { &chunkForce[ch.offset], &chunkTorque[ch.offset] };
 	long         gone = 0;
 	Energies     elsewhere; // the terms another process counts
 	// The kinematics of a block of bonds first, then their forces: the square root and division of each bond's normal
 	// are independent across the block and overlap, instead of each bond's force waiting for its own.
-	constexpr size_t block = 32;
-	Kinematics       k[block];
-	for (size_t first = ch.begin; first < ch.end; first += block) {
-		const size_t n = std::min(block, ch.end - first);
-		for (size_t i = 0; i < n; i++)
-			k[i] = kinematics(first + i, dt);
+	KinematicsBlock block;
+	for (size_t first = ch.begin; first < ch.end; first += blockSize) {
+		const size_t n = std::min(blockSize, ch.end - first);
+		kinematics(first, n, dt, block);
 		for (size_t i = 0; i < n; i++) {
 			const size_t b = first + i;
 			if (bonded[b] < 0 or not computed(b)) continue;
 			// a bond across two subdomains is computed on both, with the same arithmetic: its energies and its break count
 			// on the process of its first particle only
-			Energies& counted = particles[id1[b]].own ? e : elsewhere;
-			if (bonded[b]) bond(b, k[i], counted, acc);
+			Energies&        counted = particles[id1[b]].own ? e : elsewhere;
+			const Kinematics k       = block[i];
+			if (bonded[b]) bond(b, k, counted, acc);
 			else
-				crackFace(b, k[i], counted, acc);
-			normal[b] = k[i].normal;
+				crackFace(b, k, counted, acc);
+			normal[b] = k.normal;
 			gone += (bonded[b] < 0);
 		}
 	}

@@ -25,6 +25,21 @@ class ParallelBondEngine : public GlobalEngine {
 		Vector3r normal, shearIncrement, orthonormalAxis, twistAxis;
 		Real     penetration, arm1, arm2;
 	};
+	// The kinematics of a block of consecutive bonds, one array per component: computed in one loop over the block that the
+	// compiler vectorises (the particles' states gathered by index), then read bond by bond.
+	static constexpr size_t blockSize = 32;
+	struct KinematicsBlock {
+		Real nx[blockSize], ny[blockSize], nz[blockSize];    // normal
+		Real sx[blockSize], sy[blockSize], sz[blockSize];    // shear increment
+		Real ox[blockSize], oy[blockSize], oz[blockSize];    // orthonormal axis
+		Real tx[blockSize], ty[blockSize], tz[blockSize];    // twist axis
+		Real penetration[blockSize], arm1[blockSize], arm2[blockSize];
+		Kinematics operator[](size_t i) const
+		{
+			return Kinematics { Vector3r(nx[i], ny[i], nz[i]), Vector3r(sx[i], sy[i], sz[i]), Vector3r(ox[i], oy[i], oz[i]),
+				            Vector3r(tx[i], ty[i], tz[i]), penetration[i], arm1[i], arm2[i] };
+		}
+	};
 	// The parameters of a role that set the stable time step, as seen at the last step (to notice a change).
 	struct RoleStiffness {
 		Real kn, ks, radiusMultiplier;
@@ -71,7 +86,7 @@ class ParallelBondEngine : public GlobalEngine {
 	void       layout(size_t nBodies);
 	Real       criticalTimeStep() const;
 	void       limitTimeStep();
-	Kinematics kinematics(size_t b, Real dt) const;
+	void       kinematics(size_t first, size_t n, Real dt, KinematicsBlock& k) const;
 	bool       computed(size_t b) const;
 	void       bond(size_t b, const Kinematics& k, Energies& e, Accumulator& acc);
 	void       crackFace(size_t b, const Kinematics& k, Energies& e, Accumulator& acc);
