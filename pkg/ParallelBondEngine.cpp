@@ -48,7 +48,9 @@ void ParallelBondEngine::gather(size_t nBodies)
 // added by one thread straight into the container's total (which its sync() keeps): no per-thread copies to merge.
 void ParallelBondEngine::scatter(size_t nBodies)
 {
-	scene->forces.addForce(Body::id_t(nBodies) - 1, Vector3r::Zero()); // the container holds every particle
+	// the container holds every particle; addMaxId, unlike adding a zero force, leaves it synced (after ForceResetter) when
+	// its size is enough, so that the integrator's sync() does not sum the empty per-thread buffers over every body
+	scene->forces.addMaxId(Body::id_t(nBodies) - 1);
 	scene->forces.syncSizesOfContainers();
 #pragma omp parallel for schedule(static)
 	for (long id = 0; id < long(nBodies); id++) {
