@@ -44,7 +44,7 @@ const char* LatticeIntegrator::unsupported()
 	if (not callbacks.empty()) return "body callbacks";
 #endif
 	// The bodies' own flags: scanned when the container's size changes (a clump adds its own body) or while such a body was
-	// seen; otherwise read in the last step's loop, which visits every body anyway (a second pass cost 5% of a lattice's step).
+	// seen; otherwise read in the last step's loop, which visits every body anyway (a second pass is a cache miss per Body).
 	const auto& bodies = scene->bodies->body;
 	if (bodies.size() != checkedBodies or otherBodies) {
 		otherBodies = false;

@@ -159,7 +159,7 @@ class QuasiStaticCheck:
         rows, median = self.recorder.rows, report.SMOOTHING_WINDOW
         if len(rows) < median:
             return
-        load = float(np.median([r[1] for r in rows[-median:]]))
+        load = self.averaged_load(median)  # the median of the last SMOOTHING_WINDOW samples
         d = self.test.displacement() * 1e3
         self.highest = max(self.highest, load)
         due = ((self.next is None and load < (1 - self.drop) * self.highest and self.test.broken_counts()[0] > 0)
