@@ -81,6 +81,38 @@ def test_tip_correction_takes_out_the_bond_spacing(make, layers):
         assert plain[0] - plain[1] > 0.03
 
 
+@pytest.mark.parametrize("make", [_short_dcb, _short_enf], ids=["DCB", "ENF"])
+def test_the_break_sequence_on_one_factorisation_is_that_of_direct_solves(make, monkeypatch):
+    """``statics.UpdatedSolver`` (one factorisation for the break sequence, each break a low-rank
+    change): the same bonds break in the same order as with a direct solve of every state, at the
+    same loads to 1e-7 (the lattice's ill-conditioning, not the identity's error, sets the
+    rounding), in mode I and in mode II with its pressed crack faces, and it refactorises rarely."""
+    test = make(3, tip_correction=False)
+    made = []
+
+    class Counted(statics.UpdatedSolver):
+        def __init__(self, *args, **kw):
+            super().__init__(*args, **kw)
+            made.append(self)
+
+    class Direct:
+        def __init__(self, held, mechanism=None):
+            self.held, self.mechanism = held, mechanism
+
+        def solve(self, k, u, f=None):
+            return statics.solve(k, self.held, u, f, self.mechanism)
+
+    runs = {}
+    for name, solver in (("updated", Counted), ("direct", Direct)):
+        monkeypatch.setattr(statics, "UpdatedSolver", solver)
+        runs[name] = quasistatic.crack_growth(test, breaks=30, until=math.inf)
+    updated, direct = runs["updated"], runs["direct"]
+    assert len(updated) == len(direct) == 30
+    assert np.array_equal(updated[:, 2:4], direct[:, 2:4])  # the bond broken (its x, whether primary)
+    np.testing.assert_allclose(updated[:, :2], direct[:, :2], rtol=1e-7)
+    assert made[0].factorisations <= 10
+
+
 def test_displacement_control_path():
     """Critical states that do not open further than an earlier one are unstable breaks: the
     displacement-control curve keeps only the states that set a new largest displacement."""

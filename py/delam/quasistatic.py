@@ -17,6 +17,7 @@ load-point move, ``static_load(f)`` the load [N] from the nodal forces. On that:
 """
 import itertools
 import math
+from types import SimpleNamespace
 
 import numpy as np
 from yade import O
@@ -34,19 +35,23 @@ def solve(test, k, contacts=()):
     return u, f
 
 
-def _solve_pressed(test, k, contacts, pressed):
+def _solve_pressed(test, k, contacts, pressed, solver=None):
     """``solve`` from the guess *pressed* (bool per contact) of the pressed faces: (u, f, the
-    pressed set found). A good guess (the last solution's) saves most of the re-solves."""
+    pressed set found). A good guess (the last solution's) saves most of the re-solves.
+    *solver*: a ``statics.UpdatedSolver`` of the test's static problem, for a sequence of solves
+    (a direct solve if None)."""
     held, u0 = test.static_problem(k.shape[0])
-    lever = test.static_mechanism()
+    if solver is None:
+        lever = test.static_mechanism()
+        solver = SimpleNamespace(solve=lambda kk, u: statics.solve(kk, held, u, mechanism=lever))
     if not contacts:
-        u = statics.solve(k, held, u0, mechanism=lever)
+        u = solver.solve(k, u0)
         return u, k @ u, pressed
     normals = np.array([c.normal for c in contacts])
     id1, id2 = np.array([c.id1 for c in contacts]), np.array([c.id2 for c in contacts])
     for _ in range(50):
         kk = k + statics.assemble([c for c, on in zip(contacts, pressed) if on])
-        u = statics.solve(kk, held, u0.copy(), mechanism=lever).reshape(-1, 6)
+        u = solver.solve(kk, u0.copy()).reshape(-1, 6)
         closing = np.einsum("ij,ij->i", u[id2, :3] - u[id1, :3], normals) < 0  # the faces would overlap
         if np.array_equal(closing, pressed):
             break
@@ -68,7 +73,6 @@ def opening(test, skip=(), contacts=None):
 def run_contacts(test):
     """The crack-face springs of *test* in its state now: the pre-crack's and those of the bonds
     the run has broken so far (from its break record), as ``crack_growth`` adds them."""
-    from types import SimpleNamespace
     from delam import breaks, packing
     rec = breaks.break_record(test.lam.law)
     names = {v: k for k, v in packing.ROLE_IDS.items()}
@@ -94,8 +98,10 @@ def break_sequence(test):
     contacts = list(test.static_contacts())
     alive = np.ones(len(bonds), bool)
     pressed = np.ones(len(contacts), bool)
+    # one factorisation for the sequence: each break changes K in a few DOFs
+    solver = statics.UpdatedSolver(test.static_problem(k.shape[0])[0], test.static_mechanism())
     for _ in range(len(bonds)):
-        u, f, pressed = _solve_pressed(test, k, contacts, pressed)
+        u, f, pressed = _solve_pressed(test, k, contacts, pressed, solver)
         res = statics.interface_response(arr, u.reshape(-1, 6))
         g = np.where(alive, res["failureIndex"], 0.0)
         j = int(np.argmax(g))

@@ -7,11 +7,13 @@ displacement at the contact point, and for roles with moments bending k_n I and 
 springs on the relative rotation. Solving it gives the static response of a quasi-static DEM
 run in seconds, so that the calibration can be checked on full-size specimens.
 """
+import math
 from collections import namedtuple
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.linalg import spsolve
+from scipy.linalg import lu_factor, lu_solve
+from scipy.sparse import coo_matrix, diags
+from scipy.sparse.linalg import splu, spsolve
 from yade import O
 from yade.wrapper import ParallelBondEngine
 
@@ -22,69 +24,157 @@ from delam import bondlaw
 Bond = namedtuple("Bond", "id1 id2 role normal contact_point r1 r2")
 
 
-def intact_bonds():
-    """Yield a ``Bond`` for every intact bond of the scene (interactions, then bond engines)."""
-    for i in O.interactions:
-        if getattr(i.phys, "bonded", False):
-            yield Bond(i.id1, i.id2, i.phys.role, np.array(i.geom.normal), np.array(i.geom.contactPoint),
-                       i.geom.refR1, i.geom.refR2)
+def positions(ids=None):
+    """Positions of the bodies [m], N x 3 (row = body id): of every body, or only of those in *ids*
+    (the other rows zero)."""
+    if ids is None:
+        return np.array([tuple(b.state.pos) for b in O.bodies], float).reshape(-1, 3)
+    pos = np.zeros((len(O.bodies), 3))
+    ids = np.unique(np.asarray(ids, int))
+    pos[ids] = [tuple(O.bodies[int(i)].state.pos) for i in ids]
+    return pos
+
+
+def bond_table(pos=None):
+    """Every intact bond of the scene (interactions, then bond engines) as a dict of arrays:
+    ``id1``, ``id2``, ``roles`` (the distinct ``ParallelBondRole`` objects) and ``role`` (each
+    bond's index into them), ``n`` (normal from 1 to 2) and ``cp`` (contact point) [m] as M x 3,
+    ``r1``, ``r2`` (particle radii) [m]. *pos*: the bodies' positions (``positions``) if known."""
+    pos = positions() if pos is None else pos
+    roles, parts = [], []
+    inter = [i for i in O.interactions if getattr(i.phys, "bonded", False)]
+    if inter:
+        index = {}
+        for i in inter:
+            index.setdefault(id(i.phys.role), (len(roles), roles.append(i.phys.role))[0])
+        parts.append(dict(id1=np.array([i.id1 for i in inter]), id2=np.array([i.id2 for i in inter]),
+                          role=np.array([index[id(i.phys.role)] for i in inter]),
+                          n=np.array([tuple(i.geom.normal) for i in inter]),
+                          cp=np.array([tuple(i.geom.contactPoint) for i in inter]),
+                          r1=np.array([i.geom.refR1 for i in inter]), r2=np.array([i.geom.refR2 for i in inter])))
     for e in O.engines:
         if not isinstance(e, ParallelBondEngine):
             continue
-        roles = e.roles
-        for a, b, r, state, r1, r2 in zip(e.id1, e.id2, e.role, e.bonded, e.radius1, e.radius2):
-            if state != 1:
-                continue
-            p1, p2 = np.array(O.bodies[a].state.pos), np.array(O.bodies[b].state.pos)
-            dist = np.linalg.norm(p2 - p1)
-            n = (p2 - p1) / dist
-            yield Bond(a, b, roles[r], n, p1 + (r1 - 0.5 * (r1 + r2 - dist)) * n, r1, r2)
+        on = np.asarray(e.bonded) == 1
+        id1, id2 = np.asarray(e.id1, int)[on], np.asarray(e.id2, int)[on]
+        r1, r2 = np.asarray(e.radius1, float)[on], np.asarray(e.radius2, float)[on]
+        d = pos[id2] - pos[id1]
+        dist = np.linalg.norm(d, axis=1)
+        n = d / dist[:, None]
+        # the contact point as ScGeom has it: from particle 1 by its radius less half the overlap
+        cp = pos[id1] + (r1 - 0.5 * (r1 + r2 - dist))[:, None] * n
+        parts.append(dict(id1=id1, id2=id2, role=np.asarray(e.role, int)[on] + len(roles), n=n, cp=cp, r1=r1, r2=r2))
+        roles += list(e.roles)
+    return _joined(roles, parts)
+
+
+def _joined(roles, parts):
+    keys = dict(id1=(0,), id2=(0,), role=(0,), n=(0, 3), cp=(0, 3), r1=(0,), r2=(0,))
+    out = {k: (np.concatenate([p[k] for p in parts]) if parts else np.zeros(shape)) for k, shape in keys.items()}
+    for k in ("id1", "id2", "role"):
+        out[k] = out[k].astype(int)
+    out["roles"] = roles
+    return out
+
+
+def table_of(bonds):
+    """The ``bond_table`` dict of a sequence of ``Bond``."""
+    bonds = list(bonds)
+    roles, index = [], {}
+    for b in bonds:
+        index.setdefault(id(b.role), (len(roles), roles.append(b.role))[0])
+    if not bonds:
+        return _joined(roles, [])
+    return _joined(roles, [dict(id1=np.array([b.id1 for b in bonds]), id2=np.array([b.id2 for b in bonds]),
+                                role=np.array([index[id(b.role)] for b in bonds]),
+                                n=np.array([np.asarray(b.normal, float) for b in bonds]),
+                                cp=np.array([np.asarray(b.contact_point, float) for b in bonds]),
+                                r1=np.array([b.r1 for b in bonds], float), r2=np.array([b.r2 for b in bonds], float))])
+
+
+def bonds_of(table, rows=None):
+    """The ``Bond`` tuples of the rows *rows* (all if None) of a ``bond_table`` dict."""
+    rows = range(len(table["id1"])) if rows is None else rows
+    return [Bond(int(table["id1"][j]), int(table["id2"][j]), table["roles"][table["role"][j]], table["n"][j],
+                 table["cp"][j], float(table["r1"][j]), float(table["r2"][j])) for j in rows]
+
+
+def intact_bonds():
+    """A ``Bond`` for every intact bond of the scene (interactions, then bond engines)."""
+    return bonds_of(bond_table())
 
 
 def _skew(v):
-    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    """The cross-product matrices of the rows of *v* (M x 3): M x 3 x 3, skew(v) w = v x w."""
+    s = np.zeros(v.shape[:-1] + (3, 3))
+    s[..., 0, 1], s[..., 0, 2], s[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    s[..., 1, 0], s[..., 2, 0], s[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return s
+
+
+def bond_matrices(table, pos=None):
+    """(DOF indices M x 12, stiffness matrices M x 12 x 12 [N/m, N, N m]) of the bonds of a
+    ``bond_table`` dict: normal k_n A and shear k_s A springs on the relative displacement at the
+    contact point, and for roles with moments bending k_n I and twisting k_s J springs on the
+    relative rotation (the law functor's kinematics, linearised)."""
+    id1, id2, n, cp = table["id1"], table["id2"], table["n"], table["cp"]
+    pos = positions(np.r_[id1, id2]) if pos is None else pos
+    m = len(id1)
+    eye = np.eye(3)
+    nn = n[:, :, None] * n[:, None, :]
+    k = np.zeros((m, 12, 12))
+    # relative displacement at the contact point: u2 + th2 x b2 - u1 - th1 x b1 = B (u1, th1, u2, th2)
+    b = np.zeros((m, 3, 12))
+    b[:, :, 0:3], b[:, :, 6:9] = -eye, eye
+    b[:, :, 3:6], b[:, :, 9:12] = _skew(cp - pos[id1]), -_skew(cp - pos[id2])
+    for role, sel in bondlaw.grouped(table["roles"], table["role"]):
+        sec = bondlaw.section(role, table["r1"][sel], table["r2"][sel])
+        area = sec["area"][:, None, None]
+        spring = role.kn * area * nn[sel] + role.ks * area * (eye - nn[sel])
+        k[sel] = np.einsum("mai,maj->mij", b[sel], np.einsum("mab,mbj->maj", spring, b[sel]))
+        if role.moments:  # on the relative rotation th2 - th1
+            rot = role.kn * sec["inertia"][:, None, None] * (eye - nn[sel]) + role.ks * sec["polar"][:, None, None] * nn[sel]
+            ks = k[sel]
+            ks[:, 3:6, 3:6] += rot
+            ks[:, 9:12, 9:12] += rot
+            ks[:, 3:6, 9:12] -= rot
+            ks[:, 9:12, 3:6] -= rot
+            k[sel] = ks
+    dofs = np.concatenate([6 * id1[:, None] + np.arange(6), 6 * id2[:, None] + np.arange(6)], axis=1)
+    return dofs, k
 
 
 def bond_matrix(bond):
-    """(DOF indices, 12 x 12 stiffness matrix) of one ``Bond`` [N/m, N, N m]."""
-    eye = np.eye(3)
-    role = bond.role
-    p1, p2 = np.array(O.bodies[bond.id1].state.pos), np.array(O.bodies[bond.id2].state.pos)
-    n, cp = bond.normal, bond.contact_point
-    sec = bondlaw.section(role, bond.r1, bond.r2)
-    area, inertia, polar = sec["area"][0], sec["inertia"][0], sec["polar"][0]
-    nn = np.outer(n, n)
-    spring = role.kn * area * nn + role.ks * area * (eye - nn)
-    # relative displacement at the contact point: u2 + th2 x b2 - u1 - th1 x b1
-    b = np.hstack([-eye, _skew(cp - p1), eye, -_skew(cp - p2)])
-    k = b.T @ spring @ b
-    if role.moments:
-        rot = role.kn * inertia * (eye - nn) + role.ks * polar * nn
-        br = np.hstack([np.zeros((3, 3)), -eye, np.zeros((3, 3)), eye])
-        k += br.T @ rot @ br
-    return np.r_[6 * bond.id1:6 * bond.id1 + 6, 6 * bond.id2:6 * bond.id2 + 6], k
+    """(DOF indices, 12 x 12 stiffness matrix) of one ``Bond`` [N/m, N, N m] (``bond_matrices``)."""
+    dofs, k = bond_matrices(table_of([bond]))
+    return dofs[0], k[0]
 
 
-def assemble(bonds, sign=1.0):
-    """Sparse 6N x 6N matrix of the *bonds* (``Bond``), times *sign*."""
-    rows, cols, vals = [], [], []
-    for bond in bonds:
-        dofs, k = bond_matrix(bond)
-        rows.append(np.repeat(dofs, 12))
-        cols.append(np.tile(dofs, 12))
-        vals.append(sign * k.ravel())
+def assemble(bonds, sign=1.0, pos=None):
+    """Sparse 6N x 6N matrix of the *bonds* (a sequence of ``Bond`` or a ``bond_table`` dict), times
+    *sign*."""
+    table = bonds if isinstance(bonds, dict) else table_of(bonds)
     n_dof = 6 * len(O.bodies)
-    if not vals:
+    if not len(table["id1"]):
         return coo_matrix((n_dof, n_dof)).tocsr()
-    return coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(n_dof, n_dof)).tocsr()
+    dofs, k = bond_matrices(table, pos)
+    rows = np.broadcast_to(dofs[:, :, None], k.shape).ravel()
+    cols = np.broadcast_to(dofs[:, None, :], k.shape).ravel()
+    return coo_matrix((sign * k.ravel(), (rows, cols)), shape=(n_dof, n_dof)).tocsr()
 
 
 def stiffness_matrix(skip=()):
     """Sparse 6N x 6N stiffness matrix of the intact bonds [N/m, N, N m], leaving out the
     bonds between the particle pairs in *skip*."""
-    skip = {tuple(sorted(pair)) for pair in skip}
-    return assemble(b for b in intact_bonds() if not (skip and tuple(sorted((b.id1, b.id2))) in skip))
+    pos = positions()
+    table = bond_table(pos)
+    if len(skip):
+        skip = np.sort(np.asarray(list(skip), int).reshape(-1, 2), axis=1)
+        pairs = np.sort(np.c_[table["id1"], table["id2"]], axis=1)
+        n = max(int(pairs.max(initial=0)), int(skip.max())) + 1
+        keep = ~np.isin(pairs[:, 0] * n + pairs[:, 1], skip[:, 0] * n + skip[:, 1])
+        table = dict(table, **{k: v[keep] for k, v in table.items() if k != "roles"})
+    return assemble(table, pos=pos)
 
 
 def solve(k, held, u, f=None, mechanism=None):
@@ -100,13 +190,7 @@ def solve(k, held, u, f=None, mechanism=None):
         u[free] = spsolve(k[free][:, free].tocsc(), rhs)
         return u
     # u = u_p + T x, x = (free DOFs, q): the reduced system T^T K T x = T^T (f - K u_p)
-    dofs, weights = np.asarray(mechanism[0], int), np.asarray(mechanism[1], float)
-    if not np.all(held[dofs]):
-        raise ValueError("mechanism: its DOFs must be held (they move with q only)")
-    index = np.flatnonzero(free)
-    n = len(index)
-    t = coo_matrix((np.r_[np.ones(n), weights], (np.r_[index, dofs], np.r_[np.arange(n), np.full(len(dofs), n)])),
-                   shape=(len(u), n + 1)).tocsr()
+    t = _reduction(held, mechanism, len(u))
     u_p = np.where(held, u, 0.0)
     rhs = -(t.T @ (k @ u_p))
     if f is not None:
@@ -114,6 +198,113 @@ def solve(k, held, u, f=None, mechanism=None):
     x = spsolve((t.T @ k @ t).tocsc(), rhs)
     u[:] = u_p + t @ x
     return u
+
+
+def _reduction(held, mechanism, n_dof):
+    """T (n_dof x n) with u = u_p + T x: the free DOFs, and with a *mechanism* (dofs, weights) one
+    more column moving those held DOFs by their weights (``solve``)."""
+    index = np.flatnonzero(~held)
+    n = len(index)
+    if mechanism is None:
+        return coo_matrix((np.ones(n), (index, np.arange(n))), shape=(n_dof, n)).tocsr()
+    dofs, weights = np.asarray(mechanism[0], int), np.asarray(mechanism[1], float)
+    if not np.all(held[dofs]):
+        raise ValueError("mechanism: its DOFs must be held (they move with q only)")
+    return coo_matrix((np.r_[np.ones(n), weights], (np.r_[index, dofs], np.r_[np.arange(n), np.full(len(dofs), n)])),
+                      shape=(n_dof, n + 1)).tocsr()
+
+
+class UpdatedSolver:
+    """``solve`` for a sequence of stiffness matrices that differ from a first one, K0, in a few DOFs
+    (the quasi-static break sequence: bonds removed, crack-face springs added), with the same
+    *held* DOFs and *mechanism*: K0's reduced matrix A0 is factorised once (SuperLU) and each K =
+    K0 + Delta solved by the Woodbury identity on the set S of DOFs where Delta is not zero,
+    x = y - Z (1 + D Q^T Z)^-1 D Q^T y with y = A0^-1 r, Z = A0^-1 Q, Q = T^T P_S and D = Delta[S, S]
+    (no inverse of D, which a bond's rank-deficient matrix does not have); the columns of Z are kept
+    per DOF.
+
+    A lattice's stiffness matrix is ill-conditioned (translations against rotations, beams'
+    bending), and the identity loses digits a direct solve keeps. So the unknowns are scaled by
+    the diagonal of A0 (each diagonal entry 1), and the solution refined (x += the identity applied
+    to r - A x) until its residual |r - A x| / |r| (maximum norms, scaled unknowns) is below
+    *rtol*, at most *refinements* times (a direct solve's is near the machine's epsilon; the norm
+    of x is not in it, so a near-mechanism's mode in x cannot hide it). K becomes the new K0 (a direct solve, refactorised) when that
+    fails (a K near a mechanism), when S grows past *max_rank* DOFs or the dense Z past about
+    200 MB. The result is that of a direct solve to rounding."""
+
+    def __init__(self, held, mechanism=None, max_rank=600, rtol=1e-12, refinements=8):
+        self.held, self.mechanism, self.rtol, self.refinements = np.asarray(held, bool), mechanism, rtol, refinements
+        self.t = _reduction(self.held, mechanism, len(self.held))
+        self.max_rank = max(12, min(max_rank, int(25e6 / max(self.t.shape[1], 1))))
+        self.k0 = None
+        self.scaled = False
+        self.factorisations = 0  # how many times a K0 was factorised [-]
+        self.residual = math.nan  # |r - A x| / |r| of the last solution by the identity [-]
+
+    def _rebase(self, k):
+        self.k0 = k.tocsr(copy=True)
+        a = (self.t.T @ self.k0 @ self.t).tocsc()
+        if not self.scaled:  # once: the cached columns of Z are in these units
+            diag = a.diagonal()
+            scale = 1 / np.sqrt(np.where(diag > 0, diag, 1.0))
+            self.t = (self.t @ diags(scale)).tocsr()
+            a = (diags(scale) @ a @ diags(scale)).tocsc()
+            self.scaled = True
+        self.lu = splu(a)
+        self.z = {}  # DOF -> its column of Z
+        self.factorisations += 1
+
+    def solve(self, k, u, f=None):
+        """``solve(k, held, u, f, mechanism)`` with the solver's held DOFs and mechanism: u (the
+        same array, filled in)."""
+        k = k.tocsr()
+        u_p = np.where(self.held, u, 0.0)
+        load = -(k @ u_p) if f is None else f - k @ u_p
+        x = self._updated(k, self.t.T @ load) if self.k0 is not None else None
+        if x is None:
+            try:
+                self._rebase(k)
+            except RuntimeError:  # singular: solved directly, as it gives it (nan), and the next K starts afresh
+                self.k0 = None
+                return solve(k, self.held, u, f, self.mechanism)
+            x = self.lu.solve(self.t.T @ load)
+        u[:] = u_p + self.t @ x
+        return u
+
+    def _updated(self, k, rhs):
+        """x by the Woodbury identity on K0's factorisation, refined, or None where it does not reach
+        *rtol*."""
+        delta = (k - self.k0).tocsr()
+        delta.eliminate_zeros()
+        s = np.flatnonzero(np.diff(delta.indptr))
+        s = s[np.diff(self.t.indptr)[s] > 0]  # held DOFs outside the mechanism do not enter A
+        if len(s) > self.max_rank:
+            return None
+        if len(s):
+            new = [d for d in s if d not in self.z]
+            if new:
+                self.z.update(zip(new, self.lu.solve(self.t[new].T.toarray()).T))
+            z = np.column_stack([self.z[d] for d in s])
+            qt = self.t[s]
+            d = delta[s][:, s].toarray()
+            capacitance = lu_factor(np.eye(len(s)) + d @ (qt @ z), check_finite=False)
+
+            def apply(r):
+                y = self.lu.solve(r)
+                return y - z @ lu_solve(capacitance, d @ (qt @ y), check_finite=False)
+        else:
+            apply = self.lu.solve
+        scale = np.abs(rhs).max()
+        x = apply(rhs)
+        for _ in range(self.refinements + 1):
+            if not np.all(np.isfinite(x)):
+                return None
+            res = rhs - self.t.T @ (k @ (self.t @ x))
+            self.residual = np.abs(res).max() / scale if scale else 0.0
+            if self.residual <= self.rtol:
+                return x
+            x = x + apply(res)
+        return None
 
 
 def _hold(n_dof, fixed):
@@ -161,20 +352,22 @@ def interface_bonds():
     ``ParallelBondRole`` objects, and ``role``, each bond's index into them), bond areas [m^2],
     whether primary, and the arms [m] from each particle's centre to the contact point
     (``interface_response`` takes it)."""
-    bonds = [b for b in intact_bonds() if b.role.name.startswith(("primary", "softening"))]
-    pos = np.array([O.bodies[i].state.pos for i in range(len(O.bodies))])
-    roles, index = [], {}
-    for b in bonds:
-        if id(b.role) not in index:
-            index[id(b.role)] = len(roles)
-            roles.append(b.role)
-    arr = dict(id1=np.array([b.id1 for b in bonds]), id2=np.array([b.id2 for b in bonds]),
-               n=np.array([b.normal for b in bonds]), cp=np.array([b.contact_point for b in bonds]),
-               r1=np.array([b.r1 for b in bonds]), r2=np.array([b.r2 for b in bonds]),
-               roles=roles, role=np.array([index[id(b.role)] for b in bonds], int),
-               primary=np.array([b.role.name.startswith("primary") for b in bonds]))
-    arr["area"] = np.zeros(len(bonds))
-    for role, sel in bondlaw.grouped(roles, arr["role"]):
+    pos = positions()
+    table = bond_table(pos)
+    names = [r.name for r in table["roles"]]
+    interface = np.array([nm.startswith(("primary", "softening")) for nm in names], bool)
+    sel = interface[table["role"]] if len(names) else np.zeros(0, bool)
+    _, first = np.unique(table["role"][sel], return_index=True)
+    used = table["role"][sel][np.sort(first)]  # in the order of their first bond
+    remap = np.full(len(names), -1)
+    remap[used] = np.arange(len(used))
+    arr = {k: v[sel] for k, v in table.items() if k != "roles"}
+    arr["roles"], arr["role"] = [table["roles"][k] for k in used], remap[arr["role"]]
+    arr["primary"] = np.array([names[k].startswith("primary") for k in used], bool)[arr["role"]] if len(used) \
+        else np.zeros(0, bool)
+    bonds = bonds_of(arr)
+    arr["area"] = np.zeros(len(arr["id1"]))
+    for role, sel in bondlaw.grouped(arr["roles"], arr["role"]):
         arr["area"][sel] = bondlaw.section(role, arr["r1"][sel], arr["r2"][sel])["area"]
     arr["arm1"], arr["arm2"] = arr["cp"] - pos[arr["id1"]], arr["cp"] - pos[arr["id2"]]
     return bonds, arr
