@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from delam import dcb, els, enf, quasistatic, report, statics
+from delam import dcb, els, enf, quasistatic, report, runner, statics
 
 
 @pytest.mark.slow
@@ -111,6 +111,38 @@ def test_the_break_sequence_on_one_factorisation_is_that_of_direct_solves(make, 
     assert np.array_equal(updated[:, 2:4], direct[:, 2:4])  # the bond broken (its x, whether primary)
     np.testing.assert_allclose(updated[:, :2], direct[:, :2], rtol=1e-7)
     assert made[0].factorisations <= 10
+
+
+def test_a_check_due_at_the_target_does_not_wait():
+    """``runner.QuasiStaticCheck``: a check due while a primary break is in its window waits for a
+    window without one, but not the last, due at the target: the recorder pauses the run after
+    that sample, and a wait would lose the check."""
+    from types import SimpleNamespace
+    at = [0.0]  # the load-point displacement [m]
+    test = SimpleNamespace(displacement=lambda: at[0], target=1e-3, broken_counts=lambda: (5, 0))
+    recorder = SimpleNamespace(rows=[], hooks=[])
+    check = runner.QuasiStaticCheck(test, recorder, after=4)
+    made = []
+    check.check = lambda load, window: made.append(at[0]) or True
+    check.window = lambda: report.SMOOTHING_WINDOW  # no ring measured
+    check.rows, check.next, check.step = [()] * 2, 0.75, 0.25  # two checks made; the next at 0.75 mm
+
+    def sample(mm, primary):
+        at[0] = mm * 1e-3
+        recorder.rows.append((mm, 10.0, 0, 0, primary) + (0,) * 7)
+        check.sample()
+
+    for k in range(report.SMOOTHING_WINDOW):
+        sample(0.7 + 0.001 * k, 4)
+    sample(0.75, 5)  # due, with a primary break in the window: it waits
+    assert made == []
+    for k in range(report.SMOOTHING_WINDOW):
+        sample(0.751 + 0.001 * k, 5)
+    assert made == [pytest.approx(0.75e-3, abs=2e-5)]
+    check.rows = [()] * 3
+    sample(0.99, 5)
+    sample(1.0, 6)  # at the target, a primary break in the window: it checks now
+    assert made[1:] == [pytest.approx(1e-3)]
 
 
 def test_displacement_control_path():

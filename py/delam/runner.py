@@ -173,15 +173,16 @@ class QuasiStaticCheck:
         # wait for that, up to 4 windows (a fast-growing crack), then take the whole window.
         # Without a ring (no period measured) the window is the median's: wait up to one window
         # for one without a primary break, then check on the median.
-        window = min(self.window(), len(rows))
+        # At the target the recorder pauses the run after this sample: a check due there cannot wait.
+        window, last = min(self.window(), len(rows)), d >= self.test.target * 1e3 - 1e-9
         if window <= median:
-            if rows[-window][4] != rows[-1][4] and self.waited < window:
+            if rows[-window][4] != rows[-1][4] and self.waited < window and not last:
                 self.waited += 1
                 return
         else:
             least = max(median, window // report.RING_PERIODS)
             same = next((k for k in range(1, window + 1) if rows[-k][4] != rows[-1][4]), window + 1) - 1
-            if same < least and self.waited < 4 * window:
+            if same < least and self.waited < 4 * window and not last:
                 self.waited += 1
                 return
             if same >= least:
