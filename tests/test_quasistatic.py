@@ -199,24 +199,6 @@ def test_a_crack_that_lags_is_measured_against_the_load_at_which_it_became_criti
     assert out["distance"] == pytest.approx(0.2, rel=1e-9)
 
 
-def test_a_crack_ahead_is_measured_against_the_load_at_which_it_becomes_critical(monkeypatch):
-    """``quasistatic.distance`` where the crack state is not critical yet (F < 1): past the first
-    primary break the run's crack has run ahead of the limit's, and the distance is taken against
-    the load at which that state becomes critical, static / sqrt(F); before it the state is the
-    limit's own and the distance is against the static load."""
-    t = _short_dcb(2)
-    first = next(quasistatic.break_sequence(t))["scale"]
-    d = 0.8 * first
-    monkeypatch.setattr(t, "displacement", lambda: d * 1e-3)
-    per_mm = quasistatic.opening(t)[1]
-    monkeypatch.setattr(t, "broken_counts", lambda: (0, 0))
-    before = quasistatic.distance(t, per_mm * d)
-    assert before["failure_index"] == pytest.approx(0.64, rel=1e-9)
-    assert before["distance"] == pytest.approx(0.0, abs=1e-9)
-    monkeypatch.setattr(t, "broken_counts", lambda: (3, 0))
-    assert quasistatic.distance(t, per_mm * d)["distance"] == pytest.approx(0.8 - 1, rel=1e-9)
-
-
 @pytest.mark.parametrize("value", [0.0, -0.01, 1.0, math.nan])
 def test_a_tolerance_that_cannot_work_is_refused(value):
     with pytest.raises(ValueError, match="tolerance"):

@@ -202,28 +202,19 @@ def displacement_control(rows):
 
 def distance(test, load):
     """How far a DEM run of *test* is from quasi-static at its current state: its *load* [N]
-    against the load of the lattice's quasi-static limit at the same load-point displacement, as
-    linear statics of the run's own crack state gives it: the lattice with the bonds broken so far
-    (and the crack-face springs of the pre-crack and of those bonds, ``run_contacts``; the
-    current positions give the bonds' directions).
+    against the load that linear statics of the lattice with the bonds broken so far (and the
+    crack-face springs of the pre-crack and of those bonds, ``run_contacts``) carry at the same
+    load-point displacement (the current positions give the bonds' directions): the inertia
+    the run carries at its own crack state.
 
-    The statics give the crack state's load ``static`` and the largest failure index F of its
-    interface bonds (Eq. 10) at this displacement. Quasi-statically that crack state is critical
-    at the load static / sqrt(F) (the index goes with the square of the load), and the limit's
-    growth passes through its critical states: its curve over them is what a run's propagation
-    branch is measured against (``report.against_static``). So once a primary bond has broken the
-    distance is taken against static / sqrt(F), whether the run's crack lags (F > 1: its next
-    bonds broke quasi-statically at that lower load) or has run ahead (F < 1: quasi-statically it
-    would have been reached at a larger displacement, and the shorter crack that the limit holds
-    here carries more than ``static``). Between the critical state's displacement and the run's
-    the limit's curve moves by its own slope, which this leaves out: on a falling propagation
-    branch the distance is then a bound, from below where the crack lags and from above where it
-    runs ahead. Before the first primary break a crack state with F < 1 is the limit's own (it has
-    not grown yet) and the distance is against ``static``.
-
-    Returns a dict: ``displacement`` [mm], ``load``, ``static`` (the static load of the run's
-    crack state) [N], ``failure_index`` (F) [-], ``distance`` = load / critical - 1 [-] and
-    ``frequency`` (``rayleigh``) [rad/s]; all nan where the statics is singular (the broken bonds
+    The statics also give the largest failure index F of the intact interface bonds (Eq. 10, at
+    this displacement). F > 1 says the run's crack lags: quasi-statically this crack state became
+    critical at the load static / sqrt(F) (the index goes with the square of the load), its bonds
+    broke there, and in growth that does not stiffen the specimen the load did not rise after it.
+    So the distance is taken against that load, a lower bound of the run's distance where its
+    crack lags. Returns a dict: ``displacement`` [mm], ``load``, ``static`` (the static load of
+    the run's crack state) [N], ``failure_index`` (F) [-] and ``distance`` =
+    load sqrt(max(F, 1)) / static - 1 [-]; all nan where the statics is singular (the broken bonds
     left the linear lattice a mechanism: its strain energy of the 1 mm move comes out <= 0)."""
     d = test.displacement() * 1e3
     bonds, arr = statics.interface_bonds()
@@ -233,8 +224,7 @@ def distance(test, load):
                     frequency=math.nan)
     index = float(statics.interface_response(arr, u)["failureIndex"].max()) * d * d if bonds else 0.0
     static = per_mm * d
-    grown = test.broken_counts()[0] > 0  # past the first primary break: on the limit's growth
-    critical = static / math.sqrt(index if grown and index > 0 else max(index, 1.0))
+    critical = static / math.sqrt(max(index, 1.0))
     return dict(displacement=d, load=load, static=static, failure_index=index,
                 distance=load / critical - 1 if static else math.nan, frequency=rayleigh(u, energy))
 
