@@ -44,11 +44,14 @@ def bond_table(pos=None):
     roles, parts = [], []
     inter = [i for i in O.interactions if getattr(i.phys, "bonded", False)]
     if inter:
+        held = [i.phys.role for i in inter]  # kept, so that their ids stay theirs (each access may wrap anew)
         index = {}
-        for i in inter:
-            index.setdefault(id(i.phys.role), (len(roles), roles.append(i.phys.role))[0])
+        for r in held:
+            if id(r) not in index:
+                index[id(r)] = len(roles)
+                roles.append(r)
         parts.append(dict(id1=np.array([i.id1 for i in inter]), id2=np.array([i.id2 for i in inter]),
-                          role=np.array([index[id(i.phys.role)] for i in inter]),
+                          role=np.array([index[id(r)] for r in held]),
                           n=np.array([tuple(i.geom.normal) for i in inter]),
                           cp=np.array([tuple(i.geom.contactPoint) for i in inter]),
                           r1=np.array([i.geom.refR1 for i in inter]), r2=np.array([i.geom.refR2 for i in inter])))
@@ -82,7 +85,9 @@ def table_of(bonds):
     bonds = list(bonds)
     roles, index = [], {}
     for b in bonds:
-        index.setdefault(id(b.role), (len(roles), roles.append(b.role))[0])
+        if id(b.role) not in index:
+            index[id(b.role)] = len(roles)
+            roles.append(b.role)
     if not bonds:
         return _joined(roles, [])
     return _joined(roles, [dict(id1=np.array([b.id1 for b in bonds]), id2=np.array([b.id2 for b in bonds]),
@@ -133,7 +138,8 @@ def bond_matrices(table, pos=None):
         spring = role.kn * area * nn[sel] + role.ks * area * (eye - nn[sel])
         k[sel] = np.einsum("mai,maj->mij", b[sel], np.einsum("mab,mbj->maj", spring, b[sel]))
         if role.moments:  # on the relative rotation th2 - th1
-            rot = role.kn * sec["inertia"][:, None, None] * (eye - nn[sel]) + role.ks * sec["polar"][:, None, None] * nn[sel]
+            inertia, polar = sec["inertia"][:, None, None], sec["polar"][:, None, None]
+            rot = role.kn * inertia * (eye - nn[sel]) + role.ks * polar * nn[sel]
             ks = k[sel]
             ks[:, 3:6, 3:6] += rot
             ks[:, 9:12, 9:12] += rot
@@ -228,9 +234,10 @@ class UpdatedSolver:
     the diagonal of A0 (each diagonal entry 1), and the solution refined (x += the identity applied
     to r - A x) until its residual |r - A x| / |r| (maximum norms, scaled unknowns) is below
     *rtol*, at most *refinements* times (a direct solve's is near the machine's epsilon; the norm
-    of x is not in it, so a near-mechanism's mode in x cannot hide it). K becomes the new K0 (a direct solve, refactorised) when that
-    fails (a K near a mechanism), when S grows past *max_rank* DOFs or the dense Z past about
-    200 MB. The result is that of a direct solve to rounding."""
+    of x is not in it, so a near-mechanism's mode in x cannot hide it). K becomes the new K0 (a
+    direct solve, refactorised) when that fails (a K near a mechanism), when S grows past
+    *max_rank* DOFs or the dense Z past about 200 MB. The result is that of a direct solve to
+    rounding."""
 
     def __init__(self, held, mechanism=None, max_rank=600, rtol=1e-12, refinements=8):
         self.held, self.mechanism, self.rtol, self.refinements = np.asarray(held, bool), mechanism, rtol, refinements
