@@ -5,7 +5,9 @@ interaction or by a ``ParallelBondEngine`` (6 DOFs per particle: displacement an
 ``Law2_ScGeom_ParallelBondPhys_Brittle``: normal and shear springs acting on the relative
 displacement at the contact point, and for roles with moments bending k_n I and twisting k_s J
 springs on the relative rotation. Solving it gives the static response of a quasi-static DEM
-run in seconds, so that the calibration can be checked on full-size specimens.
+run in seconds, so that the calibration can be checked on full-size specimens; ``UpdatedSolver``
+solves a sequence of such matrices that differ in a few bonds (a break sequence) on one
+factorisation.
 """
 import math
 from collections import namedtuple
