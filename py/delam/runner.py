@@ -45,6 +45,12 @@ def progress_line(t0, frac0, displacement, target, load, crack):
             f"crack {crack * 1e3:6.1f} mm  ETA {eta:5.0f} s")
 
 
+def at_target(test):
+    """Whether *test*'s load point has reached its target displacement: where a Recorder pauses the
+    run (so a check due there is the last)."""
+    return test.displacement() >= test.target
+
+
 class Recorder:
     """Samples the test every *interval* steps (a PyRunner) and prints progress every *report* s."""
 
@@ -76,7 +82,7 @@ class Recorder:
             self.last_report = now
         for hook in self.hooks:
             hook()
-        if t.displacement() >= t.target:
+        if at_target(t):
             self.paused_in = O.iter
             O.pause()
 
@@ -174,7 +180,7 @@ class QuasiStaticCheck:
         # Without a ring (no period measured) the window is the median's: wait up to one window
         # for one without a primary break, then check on the median.
         # At the target the recorder pauses the run after this sample: a check due there cannot wait.
-        window, last = min(self.window(), len(rows)), d >= self.test.target * 1e3 - 1e-9
+        window, last = min(self.window(), len(rows)), at_target(self.test)
         if window <= median:
             if rows[-window][4] != rows[-1][4] and self.waited < window and not last:
                 self.waited += 1
