@@ -106,11 +106,6 @@ def bonds_of(table, rows=None):
                  table["cp"][j], float(table["r1"][j]), float(table["r2"][j])) for j in rows]
 
 
-def intact_bonds():
-    """A ``Bond`` for every intact bond of the scene (interactions, then bond engines)."""
-    return bonds_of(bond_table())
-
-
 def _skew(v):
     """The cross-product matrices of the rows of *v* (M x 3): M x 3 x 3, skew(v) w = v x w."""
     s = np.zeros(v.shape[:-1] + (3, 3))
@@ -150,12 +145,6 @@ def bond_matrices(table, pos=None):
             k[sel] = ks
     dofs = np.concatenate([6 * id1[:, None] + np.arange(6), 6 * id2[:, None] + np.arange(6)], axis=1)
     return dofs, k
-
-
-def bond_matrix(bond):
-    """(DOF indices, 12 x 12 stiffness matrix) of one ``Bond`` [N/m, N, N m] (``bond_matrices``)."""
-    dofs, k = bond_matrices(table_of([bond]))
-    return dofs[0], k[0]
 
 
 def assemble(bonds, sign=1.0, pos=None):
