@@ -145,6 +145,35 @@ def test_a_check_due_at_the_target_does_not_wait():
     assert made[1:] == [pytest.approx(1e-3)]
 
 
+def test_the_check_past_the_peak_is_made_though_the_load_rises_back_while_it_waits():
+    """``runner.QuasiStaticCheck``: the check just past the peak, due once the load falls *drop*
+    below its highest with a primary bond broken, waits while primary bonds break in its window,
+    at most one window without a ring. An unstable crack's load rises back over the drop in that
+    time (as an ELS's does): the check stays due, and is made within the window's wait."""
+    from types import SimpleNamespace
+    at, load, primary = [0.0], [10.0], [0]
+    test = SimpleNamespace(displacement=lambda: at[0], target=1e-3, broken_counts=lambda: (primary[0], 0))
+    recorder = SimpleNamespace(rows=[], hooks=[])
+    check = runner.QuasiStaticCheck(test, recorder, drop=0.02, after=4)
+    made = []
+    check.check = lambda load, window: made.append(at[0]) or True
+    check.window = lambda: report.SMOOTHING_WINDOW  # no ring measured
+    check.averaged_load = lambda window: load[0]
+
+    def sample(mm, p, broken):
+        at[0], load[0], primary[0] = mm * 1e-3, p, broken
+        recorder.rows.append((mm, p, 0, 0, broken) + (0,) * 7)
+        check.sample()
+
+    for k in range(3 * report.SMOOTHING_WINDOW):
+        sample(0.001 * k, 10.0, 0)  # the peak: 10 N, no primary bond broken
+    first = 0.1
+    for k in range(4 * report.SMOOTHING_WINDOW):  # past it: a primary bond breaks at every sample,
+        sample(first + 0.001 * k, 9.0 if k % 2 == 0 else 9.9, k + 1)  # the load 10% and 1% under the peak
+    assert len(made) == 1
+    assert made[0] <= (first + 0.001 * (report.SMOOTHING_WINDOW + 1)) * 1e-3
+
+
 def test_displacement_control_path():
     """Critical states that do not open further than an earlier one are unstable breaks: the
     displacement-control curve keeps only the states that set a new largest displacement."""

@@ -116,7 +116,9 @@ class QuasiStaticCheck:
     not learn from it. A check due while a primary bond broke within that window averages over
     the samples since that break if they span a period of the ring, and else waits for that (at
     most four windows): the mean would mix crack states, and the distance would depend on where
-    in a crack jump the sample fell. Where the run shows no ring (``report.ring_period`` nan) the
+    in a crack jump the sample fell. Once the check past the peak has come due it stays due until it
+    is made: a noisy load (an unstable crack's) may rise back over the drop while it waits, and a
+    wait begun again at each rise would never end. Where the run shows no ring (``report.ring_period`` nan) the
     load is the last ``report.SMOOTHING_WINDOW`` samples' median, after at most one window's wait. Each check costs one static solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
 
     COLUMNS = ("displacement", "load", "static", "failure_index", "distance")
@@ -125,6 +127,7 @@ class QuasiStaticCheck:
         self.test, self.recorder, self.drop, self.after = test, recorder, drop, after
         self.controller = controller  # a delam.control.LoadingController that learns from each check
         self.rows, self.highest, self.waited = [], 0.0, 0  # waited: samples a due check has waited
+        self.past_peak = False  # the check just past the peak has come due (it stays due until made)
         self.singular = 0  # checks left out: the statics of their crack state had a mechanism
         self.next = self.step = None  # displacement of the next check and the spacing of the later ones [mm]
         self._period = None  # the ring's period [samples], kept once its record is complete (window)
@@ -168,8 +171,9 @@ class QuasiStaticCheck:
         load = self.averaged_load(median)  # the median of the last SMOOTHING_WINDOW samples
         d = self.test.displacement() * 1e3
         self.highest = max(self.highest, load)
-        due = ((self.next is None and load < (1 - self.drop) * self.highest and self.test.broken_counts()[0] > 0)
-               or (self.next is not None and d >= self.next - 1e-9 and len(self.rows) <= self.after))
+        self.past_peak = self.next is None and (
+            self.past_peak or (load < (1 - self.drop) * self.highest and self.test.broken_counts()[0] > 0))
+        due = self.past_peak or (self.next is not None and d >= self.next - 1e-9 and len(self.rows) <= self.after)
         if not due:
             self.waited = 0
             return
@@ -230,6 +234,7 @@ class QuasiStaticCheck:
     def state(self):
         """What a checkpoint keeps."""
         return dict(rows=self.rows, highest=self.highest, next=self.next, step=self.step, waited=self.waited,
+                    past_peak=self.past_peak,
                     singular=self.singular)
 
     def restore(self, state):
@@ -237,6 +242,7 @@ class QuasiStaticCheck:
         self.rows = [tuple(r) for r in state["rows"]]
         self.highest, self.next, self.step = state["highest"], state["next"], state["step"]
         self.waited, self.singular = state.get("waited", 0), state.get("singular", 0)
+        self.past_peak = state.get("past_peak", False)
 
     def summary(self):
         """dict: ``quasi_static_peak`` (the distance just past the peak, nan if the load never fell),
