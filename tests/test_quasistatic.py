@@ -174,6 +174,36 @@ def test_the_check_past_the_peak_is_made_though_the_load_rises_back_while_it_wai
     assert made[0] <= (first + 0.001 * (report.SMOOTHING_WINDOW + 1)) * 1e-3
 
 
+def test_a_check_waits_at_most_a_fifth_of_the_way_left():
+    """``runner.QuasiStaticCheck``: a due check waits up to four windows of the ring for one
+    without a primary break, but not past a fifth of the way left to the target: where the ring
+    is slow against the sampling (an FRMM's), four windows would span the crack's whole growth
+    and the check would come at the target."""
+    from types import SimpleNamespace
+    at, primary = [0.0], [0]
+    test = SimpleNamespace(displacement=lambda: at[0], target=1e-3, broken_counts=lambda: (primary[0], 0))
+    recorder = SimpleNamespace(rows=[], hooks=[])
+    check = runner.QuasiStaticCheck(test, recorder, after=4)
+    made = []
+    check.check = lambda load, window: made.append(at[0]) or True
+    check.window = lambda: 200  # a ring of 100 samples a period
+    check.averaged_load = lambda window: 10.0
+
+    def sample(mm, broken):
+        at[0], primary[0] = mm * 1e-3, broken
+        recorder.rows.append((mm, 10.0, 0, 0, broken) + (0,) * 7)
+        check.sample()
+
+    for k in range(300):
+        sample(0.0001 * k, 1)
+    check.rows, check.next, check.step = [()], 0.1, 0.225  # the next check due at 0.1 mm
+    for k in range(900):  # a primary bond breaks at every sample, 1 um apart
+        sample(0.1 + 0.001 * k, k + 2)
+        if made:
+            break
+    assert made == [pytest.approx((0.1 + 0.9 / 5) * 1e-3, abs=2e-6)]
+
+
 def test_displacement_control_path():
     """Critical states that do not open further than an earlier one are unstable breaks: the
     displacement-control curve keeps only the states that set a new largest displacement."""

@@ -115,7 +115,7 @@ class QuasiStaticCheck:
     (``report.averaged``): a slower loading would not take the ring away, so the controller must
     not learn from it. A check due while a primary bond broke within that window averages over
     the samples since that break if they span a period of the ring, and else waits for that (at
-    most four windows): the mean would mix crack states, and the distance would depend on where
+    most four windows, and a fifth of the way left to the target): the mean would mix crack states, and the distance would depend on where
     in a crack jump the sample fell. Once the check past the peak has come due it stays due until it
     is made: a noisy load (an unstable crack's) may rise back over the drop while it waits, and a
     wait begun again at each rise would never end. Where the run shows no ring (``report.ring_period`` nan) the
@@ -128,6 +128,7 @@ class QuasiStaticCheck:
         self.controller = controller  # a delam.control.LoadingController that learns from each check
         self.rows, self.highest, self.waited = [], 0.0, 0  # waited: samples a due check has waited
         self.past_peak = False  # the check just past the peak has come due (it stays due until made)
+        self.wait_from = None  # displacement where the due check's wait began [mm]
         self.singular = 0  # checks left out: the statics of their crack state had a mechanism
         self.next = self.step = None  # displacement of the next check and the spacing of the later ones [mm]
         self._period = None  # the ring's period [samples], kept once its record is complete (window)
@@ -184,15 +185,20 @@ class QuasiStaticCheck:
         # Without a ring (no period measured) the window is the median's: wait up to one window
         # for one without a primary break, then check on the median.
         # At the target the recorder pauses the run after this sample: a check due there cannot wait.
+        # Nor past a fifth of the way left to the target: where the ring is slow against the
+        # sampling (the FRMM's, 180 samples a period), four windows spanned the crack's growth.
         window, last = min(self.window(), len(rows)), at_target(self.test)
+        if self.waited == 0:
+            self.wait_from = d
+        patient = not last and d - self.wait_from < (self.test.target * 1e3 - self.wait_from) / (self.after + 1)
         if window <= median:
-            if rows[-window][4] != rows[-1][4] and self.waited < window and not last:
+            if rows[-window][4] != rows[-1][4] and self.waited < window and patient:
                 self.waited += 1
                 return
         else:
             least = max(median, window // report.RING_PERIODS)
             same = next((k for k in range(1, window + 1) if rows[-k][4] != rows[-1][4]), window + 1) - 1
-            if same < least and self.waited < 4 * window and not last:
+            if same < least and self.waited < 4 * window and patient:
                 self.waited += 1
                 return
             if same >= least:
@@ -234,7 +240,7 @@ class QuasiStaticCheck:
     def state(self):
         """What a checkpoint keeps."""
         return dict(rows=self.rows, highest=self.highest, next=self.next, step=self.step, waited=self.waited,
-                    past_peak=self.past_peak,
+                    past_peak=self.past_peak, wait_from=self.wait_from,
                     singular=self.singular)
 
     def restore(self, state):
@@ -242,7 +248,7 @@ class QuasiStaticCheck:
         self.rows = [tuple(r) for r in state["rows"]]
         self.highest, self.next, self.step = state["highest"], state["next"], state["step"]
         self.waited, self.singular = state.get("waited", 0), state.get("singular", 0)
-        self.past_peak = state.get("past_peak", False)
+        self.past_peak, self.wait_from = state.get("past_peak", False), state.get("wait_from")
 
     def summary(self):
         """dict: ``quasi_static_peak`` (the distance just past the peak, nan if the load never fell),
