@@ -115,11 +115,13 @@ class QuasiStaticCheck:
     (``report.averaged``): a slower loading would not take the ring away, so the controller must
     not learn from it. A check due while a primary bond broke within that window averages over
     the samples since that break if they span a period of the ring, and else waits for that (at
-    most four windows, and a fifth of the way left to the target): the mean would mix crack states, and the distance would depend on where
-    in a crack jump the sample fell. Once the check past the peak has come due it stays due until it
-    is made: a noisy load (an unstable crack's) may rise back over the drop while it waits, and a
-    wait begun again at each rise would never end. Where the run shows no ring (``report.ring_period`` nan) the
-    load is the last ``report.SMOOTHING_WINDOW`` samples' median, after at most one window's wait. Each check costs one static solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
+    most four windows, and a fifth of the way left to the target): the mean would mix crack
+    states, and the distance would depend on where in a crack jump the sample fell. Once the check
+    past the peak has come due it stays due until it is made: a noisy load (an unstable crack's)
+    may rise back over the drop while it waits, and a wait begun again at each rise would never
+    end. Where the run shows no ring (``report.ring_period`` nan) the load is the last
+    ``report.SMOOTHING_WINDOW`` samples' median, after at most one window's wait. Each check costs
+    one static solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
 
     COLUMNS = ("displacement", "load", "static", "failure_index", "distance")
 
@@ -186,7 +188,7 @@ class QuasiStaticCheck:
         # for one without a primary break, then check on the median.
         # At the target the recorder pauses the run after this sample: a check due there cannot wait.
         # Nor past a fifth of the way left to the target: where the ring is slow against the
-        # sampling (the FRMM's, 180 samples a period), four windows spanned the crack's growth.
+        # sampling (an FRMM's), four windows can span the crack's whole growth.
         window, last = min(self.window(), len(rows)), at_target(self.test)
         if self.waited == 0:
             self.wait_from = d

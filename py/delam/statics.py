@@ -46,14 +46,8 @@ def bond_table(pos=None):
     roles, parts = [], []
     inter = [i for i in O.interactions if getattr(i.phys, "bonded", False)]
     if inter:
-        held = [i.phys.role for i in inter]  # kept, so that their ids stay theirs (each access may wrap anew)
-        index = {}
-        for r in held:
-            if id(r) not in index:
-                index[id(r)] = len(roles)
-                roles.append(r)
-        parts.append(dict(id1=np.array([i.id1 for i in inter]), id2=np.array([i.id2 for i in inter]),
-                          role=np.array([index[id(r)] for r in held]),
+        roles, role = _distinct([i.phys.role for i in inter])
+        parts.append(dict(id1=np.array([i.id1 for i in inter]), id2=np.array([i.id2 for i in inter]), role=role,
                           n=np.array([tuple(i.geom.normal) for i in inter]),
                           cp=np.array([tuple(i.geom.contactPoint) for i in inter]),
                           r1=np.array([i.geom.refR1 for i in inter]), r2=np.array([i.geom.refR2 for i in inter])))
@@ -73,6 +67,18 @@ def bond_table(pos=None):
     return _joined(roles, parts)
 
 
+def _distinct(objects):
+    """The distinct objects of the list *objects* by identity, in the order they first appear, and
+    each entry's index into them (an int array). The list keeps them alive while their ids are
+    compared: each access to a bond's role may wrap it anew, and a freed wrapper's id is reused."""
+    distinct, index = [], {}
+    for o in objects:
+        if id(o) not in index:
+            index[id(o)] = len(distinct)
+            distinct.append(o)
+    return distinct, np.array([index[id(o)] for o in objects], int)
+
+
 def _joined(roles, parts):
     keys = dict(id1=(0,), id2=(0,), role=(0,), n=(0, 3), cp=(0, 3), r1=(0,), r2=(0,))
     out = {k: (np.concatenate([p[k] for p in parts]) if parts else np.zeros(shape)) for k, shape in keys.items()}
@@ -85,15 +91,10 @@ def _joined(roles, parts):
 def table_of(bonds):
     """The ``bond_table`` dict of a sequence of ``Bond``."""
     bonds = list(bonds)
-    roles, index = [], {}
-    for b in bonds:
-        if id(b.role) not in index:
-            index[id(b.role)] = len(roles)
-            roles.append(b.role)
+    roles, role = _distinct([b.role for b in bonds])
     if not bonds:
         return _joined(roles, [])
-    return _joined(roles, [dict(id1=np.array([b.id1 for b in bonds]), id2=np.array([b.id2 for b in bonds]),
-                                role=np.array([index[id(b.role)] for b in bonds]),
+    return _joined(roles, [dict(id1=np.array([b.id1 for b in bonds]), id2=np.array([b.id2 for b in bonds]), role=role,
                                 n=np.array([np.asarray(b.normal, float) for b in bonds]),
                                 cp=np.array([np.asarray(b.contact_point, float) for b in bonds]),
                                 r1=np.array([b.r1 for b in bonds], float), r2=np.array([b.r2 for b in bonds], float))])
