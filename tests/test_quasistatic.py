@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from yade import O
 
 from delam import dcb, els, enf, quasistatic, report, runner, statics
 
@@ -216,10 +217,12 @@ def test_displacement_control_path():
 @pytest.mark.slow
 def test_the_runs_distance_from_quasi_static_vanishes_as_its_rate_falls(tmp_path):
     """runner.QuasiStaticCheck: the load against the quasi-static load of the run's own crack state
-    (linear statics with its broken bonds, or where that state is past critical, F > 1, the load
-    at which it became critical). Opened slowly (0.1 m/s, damped) a small DCB stays
-    within 3% of it past the peak and 1% RMS after; ten times faster it carries more than twice that
-    over it past the peak (inertia), and only that run's summary warns."""
+    (linear statics with its broken bonds; where that state is past critical, F > 1, the load at
+    which it became critical; where its crack ran ahead, the state with its last advances undone,
+    ``quasistatic.distance``). Opened slowly (0.1 m/s, damped) a small DCB stays
+    within 3% of it past the peak and 1% RMS after; ten times faster it is more than twice that
+    from it past the peak (its crack runs ahead: it carries less than its limit), and only that
+    run's summary warns."""
     from delam import report, runner
     d = 1.08e-3 / 2
     out = {}
@@ -231,13 +234,18 @@ def test_the_runs_distance_from_quasi_static_vanishes_as_its_rate_falls(tmp_path
         assert len(rows) == s["quasi_static_checks"] >= 4
         assert rows[0, 0] == pytest.approx(s["peak_displacement"], rel=0.1)  # just past the peak
         # where the crack lags (F > 1) the distance is against the load at which its state became
-        # critical, static / sqrt(F): never smaller than the load against the static load
-        load, static, index, dist = rows[:, 1], rows[:, 2], rows[:, 3], rows[:, 4]
-        assert np.allclose(dist, load * np.sqrt(np.maximum(index, 1)) / static - 1, rtol=1e-12)
+        # critical, static / sqrt(F); where it may be ahead (F < 1), against the statics of its state
+        # with its last advances undone (restored bonds), which carries more
+        load, static, index, restored, reference, dist = rows[:, 1:].T
+        assert np.allclose(dist, load / reference - 1, rtol=1e-12)
+        lag = index > 1
+        assert np.allclose(reference[lag], static[lag] / np.sqrt(index[lag]), rtol=1e-8)  # the CSV keeps 9 digits
+        assert np.all(restored[lag] == 0) and np.all(reference[~lag & (restored == 0)] == static[~lag & (restored == 0)])
+        assert np.all(reference[restored > 0] > static[restored > 0])
         out[rate] = s
     slow, fast = out[0.1], out[1.0]
     assert abs(slow["quasi_static_peak"]) < 0.03 and slow["quasi_static_rms"] < 0.01
-    assert fast["quasi_static_peak"] > 2 * abs(slow["quasi_static_peak"])
+    assert abs(fast["quasi_static_peak"]) > 2 * abs(slow["quasi_static_peak"])
     assert "WARNING" in report.summary_line(fast) and "WARNING" not in report.summary_line(slow)
 
 
@@ -256,6 +264,56 @@ def test_a_crack_that_lags_is_measured_against_the_load_at_which_it_became_criti
     assert out["static"] == pytest.approx(per_mm * d, rel=1e-9)
     assert out["failure_index"] == pytest.approx(1.44, rel=1e-9)
     assert out["distance"] == pytest.approx(0.2, rel=1e-9)
+
+
+def test_a_crack_that_ran_ahead_is_measured_against_the_state_the_limit_stops_at(monkeypatch):
+    """A short DCB's quasi-static break sequence (``break_sequence``: each state's critical opening,
+    the scale) cut at three primary breaks p0 < p1 < p2, and an opening d between the scales of
+    states p0 and p1 (both below p2's): quasi-statically the crack stands at state p1 there (the
+    first state whose scale exceeds d). A run whose crack has run on to state p2 (its breaks in
+    that order, one per step) and carries p1's static load is at quasi-static: undoing its last
+    crack advance (p1 to p2) leaves a sub-critical state, the one before (p0) is critical, so the
+    distance is against p1's load and vanishes, where p2's own statics would put it above. A run
+    at state p1 is measured against its own statics: undoing its advance makes it critical. Just
+    below p1's scale, within the span its load was averaged over, the limit's jump to p2 cannot be
+    told from the run's: a run at p2 carrying p2's load is then at quasi-static too."""
+    import itertools
+    from delam import breaks
+    t = dcb.DCB(dcb.params("fast", length=0.06, a0=0.02, layers=2, model_width=1.62e-3, fast_bonds=False))
+    _, arr = statics.interface_bonds()
+    seq = list(itertools.islice(quasistatic.break_sequence(t), 80))
+    scale = np.array([b["scale"] for b in seq])
+    primary = [n for n, b in enumerate(seq) if arr["primary"][b["bond"]]]
+    p0, p1, p2 = next((a, b, c) for a, b, c in zip(primary, primary[1:], primary[2:])
+                      if scale[:b].max() < min(scale[b], scale[c]) and scale[a] == scale[:b].max())
+    d = 0.5 * (scale[p0] + min(scale[p1], scale[p2]))
+    monkeypatch.setattr(t, "displacement", lambda: d * 1e-3)
+    pairs = np.c_[arr["id1"], arr["id2"]][[b["bond"] for b in seq]]
+    load_of = lambda n: seq[n]["load"] / seq[n]["scale"] * d  # state n's static load at d [N]
+
+    def broken(n):  # the scene and its break record with the first n bonds of the sequence broken
+        for k, (i, j) in enumerate(pairs):
+            O.interactions[int(i), int(j)].phys.bonded = k >= n
+        monkeypatch.setattr(breaks, "break_record", lambda law: dict(ids=pairs[:n], iter=np.arange(n)))
+
+    def run_at(n):
+        broken(n)
+        return quasistatic.distance(t, load_of(p1))
+
+    ahead = run_at(p2)
+    assert ahead["static"] == pytest.approx(load_of(p2), rel=1e-6) and ahead["static"] < load_of(p1)
+    assert ahead["failure_index"] < 1 and ahead["restored"] == p2 - p1
+    assert ahead["reference"] == pytest.approx(load_of(p1), rel=1e-6)
+    assert abs(ahead["distance"]) < 1e-6
+    own = run_at(p1)
+    assert own["restored"] == 0 and own["reference"] == own["static"] == pytest.approx(load_of(p1), rel=1e-6)
+    d = scale[p1] * (1 - 1e-4)
+    broken(p2)
+    sharp = quasistatic.distance(t, load_of(p2))
+    assert sharp["restored"] == p2 - p1 and sharp["distance"] == pytest.approx(load_of(p2) / load_of(p1) - 1, rel=1e-5)
+    assert sharp["distance"] < -0.01
+    blurred = quasistatic.distance(t, load_of(p2), span=0.01 * d)
+    assert blurred["restored"] == 0 and abs(blurred["distance"]) < 1e-6
 
 
 @pytest.mark.parametrize("value", [0.0, -0.01, 1.0, math.nan])

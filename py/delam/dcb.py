@@ -62,7 +62,7 @@ class DCBParams:
     vtk: str = ""                  # VTK file prefix ("" = no VTK output)
     vtk_interval: int = 20000
     tolerance: float = 0.05        # the summary warns when the run's load strays further than this from
-                                   # the statics of its own crack state (runner.QuasiStaticCheck); with
+                                   # the statics of its crack state (runner.QuasiStaticCheck); with
                                    # control, the distance the controller aims at [-]
 
 

@@ -71,8 +71,9 @@ CRITERIA = ("linear", "power", "BK")
 class Laminate:
     """What ``generate`` built: particle diameter d [m], particles per row nx, rows ny, layers per
     arm, particle ids, groups (index arrays) and their groupMask bits, bond roles and counts, the
-    ply's bond stiffnesses (``delam.calibration.PlyStiffness``) and the bond law's InteractionLoop,
-    Ip2 and Law2 functors."""
+    particle pairs of the breakable roles' bonds (``breakable_pairs``: role name -> M x 2 ids, to
+    tell a broken bond's role), the ply's bond stiffnesses (``delam.calibration.PlyStiffness``)
+    and the bond law's InteractionLoop, Ip2 and Law2 functors."""
     d: float
     nx: int
     ny: int
@@ -82,6 +83,7 @@ class Laminate:
     masks: dict = field(default_factory=dict)
     roles: dict = field(default_factory=dict)
     bond_counts: dict = field(default_factory=dict)
+    breakable_pairs: dict = field(default_factory=dict)
     stiffness: object = None
     loop: object = None
     ip2: object = None
@@ -330,6 +332,8 @@ def _create(lam, pos, masks, radius, mat, bonds):
     for name, pairs in bonds.items():
         builder.addBonds((pairs[:, 0] + first).tolist(), (pairs[:, 1] + first).tolist(), lam.roles[name])
         lam.bond_counts[name] = len(pairs)
+        if lam.roles[name].breakable:
+            lam.breakable_pairs[name] = pairs + first
     return lam
 
 

@@ -70,15 +70,42 @@ def opening(test, skip=(), contacts=None):
     return u.reshape(-1, 6), test.static_load(f), 0.5 * u @ f
 
 
-def run_contacts(test):
+def run_contacts(test, broken=None):
     """The crack-face springs of *test* in its state now: the pre-crack's and those of the bonds
-    the run has broken so far (from its break record), as ``crack_growth`` adds them."""
-    from delam import breaks, packing
+    the run has broken so far (*broken*, a ``statics.bond_table`` dict; ``run_broken``'s if None),
+    as ``crack_growth`` adds them."""
+    broken = run_broken(test)[0] if broken is None else broken
+    pre = list(test.static_contacts())
+    return pre + (list(test.static_contacts(statics.bonds_of(broken))) if len(broken["id1"]) else [])
+
+
+def run_broken(test, pos=None):
+    """The bonds the run of *test* has broken so far, in the order of its break record (by step),
+    as a ``statics.bond_table`` dict with their geometry at the positions *pos* [m] (the bodies'
+    now if None), as if they were intact, and the step of each break (an int array). Each bond's
+    role is the lattice's (``Laminate.breakable_pairs``), which the record does not tell apart
+    (the softening roles of the edge cells share an id)."""
+    from delam import breaks
     rec = breaks.break_record(test.lam.law)
-    names = {v: k for k, v in packing.ROLE_IDS.items()}
-    broken = [SimpleNamespace(id1=int(a), id2=int(b), role=SimpleNamespace(name=names.get(int(r), "")))
-              for (a, b), r in zip(rec["ids"], rec["role"])]
-    return list(test.static_contacts()) + (list(test.static_contacts(broken)) if broken else [])
+    ids = rec["ids"]
+    pos = statics.positions() if pos is None else pos
+    names = list(test.lam.breakable_pairs)
+    roles = [test.lam.roles[nm] for nm in names]
+    if not len(ids):
+        empty = np.zeros(0, int)
+        return statics.geometric_table(roles, empty, empty, empty, np.zeros(0), np.zeros(0), pos), empty
+    n = len(pos)
+    pairs = [test.lam.breakable_pairs[nm] for nm in names]
+    keys = np.concatenate([np.minimum(p[:, 0], p[:, 1]) * n + np.maximum(p[:, 0], p[:, 1]) for p in pairs])
+    owner = np.concatenate([np.full(len(p), k) for k, p in enumerate(pairs)])
+    order = np.argsort(keys)
+    wanted = np.minimum(ids[:, 0], ids[:, 1]) * n + np.maximum(ids[:, 0], ids[:, 1])
+    at = np.minimum(np.searchsorted(keys[order], wanted), len(keys) - 1)
+    if not np.array_equal(keys[order][at], wanted):
+        raise ValueError("run_broken: the break record has bonds that are not the lattice's breakable bonds")
+    radius = np.array([O.bodies[int(i)].shape.radius for i in ids.ravel()]).reshape(-1, 2)
+    table = statics.geometric_table(roles, owner[order][at], ids[:, 0], ids[:, 1], radius[:, 0], radius[:, 1], pos)
+    return table, rec["iter"]
 
 
 def break_sequence(test):
@@ -200,33 +227,87 @@ def displacement_control(rows):
     return rows[new, 0], rows[new, 1]
 
 
-def distance(test, load):
+def distance(test, load, span=0.0):
     """How far a DEM run of *test* is from quasi-static at its current state: its *load* [N]
-    against the load that linear statics of the lattice with the bonds broken so far (and the
-    crack-face springs of the pre-crack and of those bonds, ``run_contacts``) carry at the same
-    load-point displacement (the current positions give the bonds' directions): the inertia
-    the run carries at its own crack state.
+    against the load its lattice carries quasi-statically at the same load-point displacement,
+    estimated by linear statics of the run's crack state (the bonds broken so far, with the
+    crack-face springs of the pre-crack and of those bonds, ``run_contacts``; the current
+    positions give the bonds' directions).
 
-    The statics also give the largest failure index F of the intact interface bonds (Eq. 10, at
-    this displacement). F > 1 says the run's crack lags: quasi-statically this crack state became
-    critical at the load static / sqrt(F) (the index goes with the square of the load), its bonds
-    broke there, and in growth that does not stiffen the specimen the load did not rise after it.
-    So the distance is taken against that load, a lower bound of the run's distance where its
-    crack lags. Returns a dict: ``displacement`` [mm], ``load``, ``static`` (the static load of
-    the run's crack state) [N], ``failure_index`` (F) [-] and ``distance`` =
-    load sqrt(max(F, 1)) / static - 1 [-]; all nan where the statics is singular (the broken bonds
-    left the linear lattice a mechanism: its strain energy of the 1 mm move comes out <= 0)."""
+    The statics give the largest failure index F of the intact interface bonds (Eq. 10, at this
+    displacement), which tells how the run's crack stands against the limit's:
+
+    - F > 1: the crack lags. Quasi-statically this state became critical at the load
+      static / sqrt(F) (the index goes with the square of the load), its bonds broke there, and in
+      growth that does not stiffen the specimen the load did not rise after it: the distance is
+      against that load, a lower bound of the run's distance where its crack lags.
+    - F < 1: the crack may have run ahead of the limit's, whose shorter crack carries more. The
+      run's breaks are undone a crack advance at a time, the latest first (a break of the test's
+      ``front_roles`` and the breaks after it up to the next), as long as the state stays
+      sub-critical (F <= 1) at this displacement: the quasi-static growth, breaking in the run's
+      order, would have stopped there. The distance is against that state's load: the run's own
+      where undoing its last advance makes the state critical (a crack jump the limit makes as
+      well). One solution per advance undone, on one factorisation. Where the limit stops at a
+      state before a crack jump the run has made (F > 1 in the jump, <= 1 before it) this stops
+      at the jump: the distance lies between the run's own and the limit's.
+    - A check cannot resolve a crack jump of the limit within the *span* [mm] of displacement its
+      load was averaged over: where the state the undoing reached is critical within *span* of
+      this displacement, the limit leaves it there for the state after it (the last one undone),
+      and the distance is the smaller in magnitude against the two. Such a jump is a crack's
+      start that the run made a little earlier than its limit (a ring's swing), whose difference
+      in displacement the load would turn into a large one (the limit's peak against the run's
+      post-peak load).
+
+    Returns a dict: ``displacement`` [mm], ``load``, ``static`` (the static load of the run's
+    crack state), ``reference`` (the load the distance is against) [N], ``failure_index`` (F of
+    the run's crack state) [-], ``restored`` (the bonds undone) [-], ``distance`` =
+    load / reference - 1 [-] and ``frequency`` (``rayleigh`` of the run's state) [rad/s]; all
+    nan where the statics is singular (the broken bonds left the linear lattice a mechanism: its
+    strain energy of the 1 mm move comes out <= 0)."""
     d = test.displacement() * 1e3
-    bonds, arr = statics.interface_bonds()
-    u, per_mm, energy = opening(test, contacts=run_contacts(test))
+    pos = statics.positions()
+    table = statics.bond_table(pos)
+    broken, when = run_broken(test, pos)
+    k = statics.assemble(table, pos=pos)
+    intact = statics.interface_arrays(table, pos)
+    solver = statics.UpdatedSolver(test.static_problem(k.shape[0])[0], test.static_mechanism())
+    names = np.array([r.name for r in broken["roles"]], dtype=object)[broken["role"]] if len(when) else []
+    front = np.array([nm.startswith(tuple(test.front_roles)) for nm in names], bool)
+    advance = np.cumsum(front)  # of each break: the crack advances (front breaks) up to it, itself included
+    last = int(advance[-1]) if len(advance) else 0
+
+    def state(j):
+        """Statics of the run's crack state with its last *j* crack advances undone: (u, load of the
+        1 mm move [N], strain energy [J], F at this displacement)."""
+        undone = advance > last - j
+        back = statics.selected(broken, undone)
+        kk = k + statics.assemble(back, pos=pos) if undone.any() else k
+        contacts = run_contacts(test, statics.selected(broken, ~undone))
+        u, f, _ = _solve_pressed(test, kk, contacts, np.ones(len(contacts), bool), solver)
+        arr = statics.concatenated(intact, statics.interface_arrays(back, pos)) if undone.any() else intact
+        index = float(statics.interface_response(arr, u.reshape(-1, 6))["failureIndex"].max()) * d * d \
+            if len(arr["id1"]) else 0.0
+        return u.reshape(-1, 6), test.static_load(f), 0.5 * u @ f, index
+
+    u, per_mm, energy, index = state(0)
     if not energy > 0:  # K u = f singular: the broken bonds left a mechanism in the linear lattice
-        return dict(displacement=d, load=load, static=math.nan, failure_index=math.nan, distance=math.nan,
-                    frequency=math.nan)
-    index = float(statics.interface_response(arr, u)["failureIndex"].max()) * d * d if bonds else 0.0
+        return dict(displacement=d, load=load, static=math.nan, reference=math.nan, failure_index=math.nan,
+                    restored=0, distance=math.nan, frequency=math.nan)
     static = per_mm * d
-    critical = static / math.sqrt(max(index, 1.0))
-    return dict(displacement=d, load=load, static=static, failure_index=index,
-                distance=load / critical - 1 if static else math.nan, frequency=rayleigh(u, energy))
+    reference, undone = static / math.sqrt(max(index, 1.0)), 0
+    j, after, reached = 1, None, index
+    while index < 1 and len(when) and j <= last + int(advance[0] == 0):
+        _, back_mm, _, back_index = state(j)
+        if back_index > 1:
+            break
+        after = (reference, undone)
+        reference, undone, reached = back_mm * d, int(np.count_nonzero(advance > last - j)), back_index
+        j += 1
+    if after is not None and reached * (1 + span / d) ** 2 > 1 and abs(load / after[0] - 1) < abs(load / reference - 1):
+        reference, undone = after
+    return dict(displacement=d, load=load, static=static, reference=reference, failure_index=index,
+                restored=undone, distance=load / reference - 1 if reference else math.nan,
+                frequency=rayleigh(u, energy))
 
 
 def rayleigh(u, energy):

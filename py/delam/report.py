@@ -248,7 +248,7 @@ def quasi_static_text(s):
     a warning when it exceeds the test's tolerance (``s['tolerance']``); empty without checks."""
     if not s.get("quasi_static_checks"):
         return ""
-    text = (f"; against the statics of its own crack state ("
+    text = (f"; against the statics of its crack state, where it ran ahead the limit's ("
             f"{s['quasi_static_checks']} checks): {100 * s['quasi_static_peak']:+.1f}% past the peak, "
             f"after it RMS " + (f"{100 * s['quasi_static_rms']:.1f}%" if math.isfinite(s["quasi_static_rms"]) else "n/a")
             + (f", {s['quasi_static_singular']} left out (singular statics)" if s.get("quasi_static_singular") else ""))

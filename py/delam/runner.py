@@ -121,9 +121,12 @@ class QuasiStaticCheck:
     may rise back over the drop while it waits, and a wait begun again at each rise would never
     end. Where the run shows no ring (``report.ring_period`` nan) the load is the last
     ``report.SMOOTHING_WINDOW`` samples' median, after at most one window's wait. Each check costs
-    one static solution. ``rows`` holds them (COLUMNS); ``summary`` reduces them."""
+    one static solution, and a few more on one factorisation where the run's crack may have run
+    ahead of the limit's (``quasistatic.distance``). ``rows`` holds them (COLUMNS, UNITS);
+    ``summary`` reduces them."""
 
-    COLUMNS = ("displacement", "load", "static", "failure_index", "distance")
+    COLUMNS = ("displacement", "load", "static", "failure_index", "restored", "reference", "distance")
+    UNITS = ("mm", "N", "N", "-", "-", "N", "-")
 
     def __init__(self, test, recorder, drop=0.02, after=4, controller=None):
         self.test, self.recorder, self.drop, self.after = test, recorder, drop, after
@@ -234,7 +237,9 @@ class QuasiStaticCheck:
             window = min(self.window(), len(self.recorder.rows))
         if load is None:
             load = self.averaged_load(window)
-        out = quasistatic.distance(self.test, load)
+        rows = self.recorder.rows
+        span = rows[-1][0] - rows[-window][0] if len(rows) >= window > 0 else 0.0  # displacement averaged over [mm]
+        out = quasistatic.distance(self.test, load, span)
         if self.controller is not None and math.isfinite(out["distance"]):
             self.controller.calibrate(out, window * self.recorder.interval)
         return out
@@ -247,7 +252,9 @@ class QuasiStaticCheck:
 
     def restore(self, state):
         """Continue from a checkpoint's *state* (``state``)."""
-        self.rows = [tuple(r) for r in state["rows"]]
+        # rows of a checkpoint made before the columns restored and reference: those unknown
+        self.rows = [tuple(r) if len(r) == len(self.COLUMNS) else tuple(r[:4]) + (math.nan, math.nan, r[-1])
+                     for r in state["rows"]]
         self.highest, self.next, self.step = state["highest"], state["next"], state["step"]
         self.waited, self.singular = state.get("waited", 0), state.get("singular", 0)
         self.past_peak, self.wait_from = state.get("past_peak", False), state.get("wait_from")
@@ -265,7 +272,7 @@ class QuasiStaticCheck:
 
     def write_csv(self, path):
         """Write the checks' rows to *path* (COLUMNS, with units in the header); returns *path*."""
-        header = ",".join(f"{c}[{u}]" for c, u in zip(self.COLUMNS, ("mm", "N", "N", "-", "-")))
+        header = ",".join(f"{c}[{u}]" for c, u in zip(self.COLUMNS, self.UNITS))
         np.savetxt(path, np.array(self.rows, float).reshape(-1, len(self.COLUMNS)), delimiter=",",
                    header=header, comments="", fmt="%.9g")
         return path

@@ -43,28 +43,53 @@ def bond_table(pos=None):
     bond's index into them), ``n`` (normal from 1 to 2) and ``cp`` (contact point) [m] as M x 3,
     ``r1``, ``r2`` (particle radii) [m]. *pos*: the bodies' positions (``positions``) if known."""
     pos = positions() if pos is None else pos
-    roles, parts = [], []
+    parts = []
     inter = [i for i in O.interactions if getattr(i.phys, "bonded", False)]
     if inter:
         roles, role = _distinct([i.phys.role for i in inter])
-        parts.append(dict(id1=np.array([i.id1 for i in inter]), id2=np.array([i.id2 for i in inter]), role=role,
-                          n=np.array([tuple(i.geom.normal) for i in inter]),
-                          cp=np.array([tuple(i.geom.contactPoint) for i in inter]),
-                          r1=np.array([i.geom.refR1 for i in inter]), r2=np.array([i.geom.refR2 for i in inter])))
+        parts.append(_joined(roles, [dict(id1=np.array([i.id1 for i in inter]), id2=np.array([i.id2 for i in inter]),
+                                          role=role, n=np.array([tuple(i.geom.normal) for i in inter]),
+                                          cp=np.array([tuple(i.geom.contactPoint) for i in inter]),
+                                          r1=np.array([i.geom.refR1 for i in inter]),
+                                          r2=np.array([i.geom.refR2 for i in inter]))]))
     for e in O.engines:
         if not isinstance(e, ParallelBondEngine):
             continue
         on = np.asarray(e.bonded) == 1
         id1, id2 = np.asarray(e.id1, int)[on], np.asarray(e.id2, int)[on]
         r1, r2 = np.asarray(e.radius1, float)[on], np.asarray(e.radius2, float)[on]
-        d = pos[id2] - pos[id1]
-        dist = np.linalg.norm(d, axis=1)
-        n = d / dist[:, None]
-        # the contact point as ScGeom has it: from particle 1 by its radius less half the overlap
-        cp = pos[id1] + (r1 - 0.5 * (r1 + r2 - dist))[:, None] * n
-        parts.append(dict(id1=id1, id2=id2, role=np.asarray(e.role, int)[on] + len(roles), n=n, cp=cp, r1=r1, r2=r2))
-        roles += list(e.roles)
-    return _joined(roles, parts)
+        parts.append(geometric_table(list(e.roles), np.asarray(e.role, int)[on], id1, id2, r1, r2, pos))
+    return concatenated(*parts) if parts else _joined([], [])
+
+
+def geometric_table(roles, role, id1, id2, r1, r2, pos):
+    """A ``bond_table`` dict of the bonds between the particles *id1*, *id2* (radii *r1*, *r2* [m])
+    with the roles *roles* (``role`` indexes them), their normals and contact points from the
+    positions *pos* [m] (N x 3) as ScGeom has them: the contact point from particle 1 by its radius
+    less half the overlap."""
+    id1, id2 = np.asarray(id1, int), np.asarray(id2, int)
+    r1, r2 = np.asarray(r1, float), np.asarray(r2, float)
+    d = pos[id2] - pos[id1]
+    dist = np.linalg.norm(d, axis=1)
+    n = d / dist[:, None]
+    cp = pos[id1] + (r1 - 0.5 * (r1 + r2 - dist))[:, None] * n
+    return _joined(list(roles), [dict(id1=id1, id2=id2, role=np.asarray(role, int), n=n, cp=cp, r1=r1, r2=r2)])
+
+
+def concatenated(*tables):
+    """The bonds of several ``bond_table`` dicts (or ``interface_bonds`` arrays) in one, in order:
+    each array joined, the role lists appended and each table's role indices shifted to them."""
+    out, roles = {}, []
+    keys = [k for k in tables[0] if k != "roles"]
+    for t in tables:
+        t = dict(t, role=np.asarray(t["role"], int) + len(roles))
+        roles = roles + list(t["roles"])
+        for k in keys:
+            out.setdefault(k, []).append(np.asarray(t[k]))
+    out = {k: np.concatenate(v) for k, v in out.items()}
+    out["role"] = out["role"].astype(int)
+    out["roles"] = roles
+    return out
 
 
 def _distinct(objects):
@@ -86,6 +111,12 @@ def _joined(roles, parts):
         out[k] = out[k].astype(int)
     out["roles"] = roles
     return out
+
+
+def selected(table, rows):
+    """The rows *rows* (an index or bool array) of a ``bond_table`` dict (or ``interface_bonds``
+    arrays), its roles kept."""
+    return dict({k: v[rows] for k, v in table.items() if k != "roles"}, roles=table["roles"])
 
 
 def table_of(bonds):
@@ -352,7 +383,13 @@ def interface_bonds():
     whether primary, and the arms [m] from each particle's centre to the contact point
     (``interface_response`` takes it)."""
     pos = positions()
-    table = bond_table(pos)
+    arr = interface_arrays(bond_table(pos), pos)
+    return bonds_of(arr), arr
+
+
+def interface_arrays(table, pos):
+    """The interface bonds of the ``bond_table`` dict *table* (roles named primary and
+    softening*) as ``interface_bonds`` gives their arrays, with the positions *pos* [m]."""
     names = [r.name for r in table["roles"]]
     interface = np.array([nm.startswith(("primary", "softening")) for nm in names], bool)
     sel = interface[table["role"]] if len(names) else np.zeros(0, bool)
@@ -364,12 +401,11 @@ def interface_bonds():
     arr["roles"], arr["role"] = [table["roles"][k] for k in used], remap[arr["role"]]
     arr["primary"] = np.array([names[k].startswith("primary") for k in used], bool)[arr["role"]] if len(used) \
         else np.zeros(0, bool)
-    bonds = bonds_of(arr)
     arr["area"] = np.zeros(len(arr["id1"]))
     for role, sel in bondlaw.grouped(arr["roles"], arr["role"]):
         arr["area"][sel] = bondlaw.section(role, arr["r1"][sel], arr["r2"][sel])["area"]
     arr["arm1"], arr["arm2"] = arr["cp"] - pos[arr["id1"]], arr["cp"] - pos[arr["id2"]]
-    return bonds, arr
+    return arr
 
 
 def interface_response(arr, u):
