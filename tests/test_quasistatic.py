@@ -320,3 +320,16 @@ def test_a_crack_that_ran_ahead_is_measured_against_the_state_the_limit_stops_at
 def test_a_tolerance_that_cannot_work_is_refused(value):
     with pytest.raises(ValueError, match="tolerance"):
         dcb.DCB(dcb.params("fast", tolerance=value))
+
+
+@pytest.mark.parametrize("worst,shown", [(0.0204, "+2.04%"), (-0.035, "-3.5%"), (0.02, None)])
+def test_the_warning_shows_a_distance_beyond_the_tolerance_as_beyond_it(worst, shown):
+    """The summary's warning (``report.quasi_static_text``) comes only beyond the tolerance (2%
+    here), and a distance just beyond it is not printed as the tolerance itself ("+2.0%")."""
+    s = dict(quasi_static_checks=3, quasi_static_peak=worst, quasi_static_rms=0.01, quasi_static_max=worst,
+             tolerance=0.02, controlled=True)
+    text = report.quasi_static_text(s)
+    if shown is None:
+        assert "WARNING" not in text
+    else:
+        assert f"WARNING: the run strays {shown} from quasi-static" in text

@@ -245,11 +245,13 @@ def distance(test, load, span=0.0):
       run's breaks are undone a crack advance at a time, the latest first (a break of the test's
       ``front_roles`` and the breaks after it up to the next), as long as the state stays
       sub-critical (F <= 1) at this displacement: the quasi-static growth, breaking in the run's
-      order, would have stopped there. The distance is against that state's load: the run's own
-      where undoing its last advance makes the state critical (a crack jump the limit makes as
-      well). One solution per advance undone, on one factorisation. Where the limit stops at a
+      order, would have stopped there. The distance is against that state's load at this
+      displacement, the limit's as the run would follow it at a vanishing rate (linear in the
+      displacement within a crack state, a sawtooth over the breaks): the run's own where undoing
+      its last advance makes the state critical (a crack jump the limit makes as well). One
+      solution per advance undone, on one factorisation. Where the limit stops at a
       state before a crack jump the run has made (F > 1 in the jump, <= 1 before it) this stops
-      at the jump: the distance lies between the run's own and the limit's.
+      at the jump: the distance then lies between the run's own and the limit's.
     - A check cannot resolve a crack jump of the limit within the *span* [mm] of displacement its
       load was averaged over: where the state the undoing reached is critical within *span* of
       this displacement, the limit leaves it there for the state after it (the last one undone),

@@ -254,7 +254,8 @@ def quasi_static_text(s):
             + (f", {s['quasi_static_singular']} left out (singular statics)" if s.get("quasi_static_singular") else ""))
     worst, tol = s["quasi_static_max"], s.get("tolerance")
     if tol is not None and abs(worst) > tol:
-        text += (f"\nWARNING: the run strays {100 * worst:+.1f}% from quasi-static, beyond its tolerance "
+        digits = 2 if round(100 * abs(worst), 1) <= round(100 * tol, 1) else 1  # "+2.0%" would look within 2%
+        text += (f"\nWARNING: the run strays {100 * worst:+.{digits}f}% from quasi-static, beyond its tolerance "
                  f"{100 * tol:.0f}%: " + ("lower the tolerance" if s.get("controlled") else "open it more slowly (rate)")
                  + " for a quasi-static result")
     return text
