@@ -277,11 +277,12 @@ def distance(test, load, span=0.0):
     front = np.array([nm.startswith(tuple(test.front_roles)) for nm in names], bool)
     advance = np.cumsum(front)  # of each break: the crack advances (front breaks) up to it, itself included
     last = int(advance[-1]) if len(advance) else 0
+    undoing = lambda j: advance > last - j  # the breaks of the last j crack advances
 
     def state(j):
         """Statics of the run's crack state with its last *j* crack advances undone: (u, load of the
         1 mm move [N], strain energy [J], F at this displacement)."""
-        undone = advance > last - j
+        undone = undoing(j)
         back = statics.selected(broken, undone)
         kk = k + statics.assemble(back, pos=pos) if undone.any() else k
         contacts = run_contacts(test, statics.selected(broken, ~undone))
@@ -303,7 +304,7 @@ def distance(test, load, span=0.0):
         if back_index > 1:
             break
         after = (reference, undone)
-        reference, undone, reached = back_mm * d, int(np.count_nonzero(advance > last - j)), back_index
+        reference, undone, reached = back_mm * d, int(np.count_nonzero(undoing(j))), back_index
         j += 1
     if after is not None and reached * (1 + span / d) ** 2 > 1 and abs(load / after[0] - 1) < abs(load / reference - 1):
         reference, undone = after
