@@ -34,6 +34,16 @@ namespace {
 		const Real angle = math::sqrt(angle2);
 		return Quaternionr(AngleAxisr(angle * dt, angVel / angle));
 	}
+	// Quaternion::normalize: q / |q|. A unit quaternion times a unit increment is off unit by rounding only; there one Newton step
+	// for 1/|q| (no square root, no division, whose latency the loop otherwise waits for) gives |q| = 1 as exactly: its error,
+	// 3/8 e^2 for |q|^2 = 1 + e, lies far below rounding for |e| < 1e-9.
+	inline void normalize(Quaternionr& q)
+	{
+		const Real e = q.squaredNorm() - 1;
+		if (math::abs(e) < 1e-9) q.coeffs() *= 1 - 0.5 * e;
+		else
+			q.normalize();
+	}
 }
 
 const char* LatticeIntegrator::unsupported()
@@ -127,7 +137,7 @@ void LatticeIntegrator::integrate()
 		s.pos += s.vel * dt;
 		const Real angle2 = s.angVel.squaredNorm();
 		if (angle2 != 0) s.ori = increment(s.angVel, angle2, dt) * s.ori;
-		s.ori.normalize();
+		normalize(s.ori);
 		if (b->bound) { // NewtonIntegrator::saveMaximaDisplacement: above 1 tells the collider to run
 			const Vector3r disp = s.pos - b->bound->refPos;
 			const Real     most = math::max(math::abs(disp[0]), math::max(math::abs(disp[1]), math::abs(disp[2])));

@@ -25,23 +25,26 @@ void ParallelBondEngine::gather(size_t nBodies)
 {
 	particles.resize(nBodies);
 	const auto& bodies = scene->bodies->body; // the container's vector: BodyContainer::operator[] is not inline
-#pragma omp parallel for schedule(static)
+	bool        all    = true;
+#pragma omp parallel for schedule(static) reduction(&& : all)
 	for (long id = 0; id < long(nBodies); id++) {
 		prefetchState(bodies, id);
 		const auto& b = bodies[id];
 		Particle&   p = particles[id];
 		p.here        = bool(b);
 		if (not b) {
-			p.own = false;
+			p.own = all = false;
 			continue;
 		}
 		p.own          = b->subdomain == scene->subdomain;
+		all            = all and p.own;
 		const State& s = *b->state;
 		p.pos          = s.pos;
 		p.vel          = s.vel;
 		p.angVel       = s.angVel;
 		if (needOrientations) p.ori = s.ori;
 	}
+	allOwn = all;
 }
 
 // Add the chunks' forces and torques to the scene, in chunk order (each chunk zeroes its own at its start). Each particle's sum is
@@ -216,14 +219,16 @@ YADE_BOND_INLINE Vector3r ParallelBondEngine::relativeRotation(size_t b, const V
 	return theta - twist * n;
 }
 
-YADE_BOND_INLINE void ParallelBondEngine::applyForce(size_t b, const Kinematics& k, const Vector3r& f1, Accumulator& acc) const
+// Add force f1 on particle 1 (-f1 on particle 2) at the contact point, and the couple m1 on particle 1 (-m1 on 2). Each particle's
+// torque is updated once: a second update of the same sum, read whole right after its parts were stored, would wait for them.
+YADE_BOND_INLINE void ParallelBondEngine::applyForce(size_t b, const Kinematics& k, const Vector3r& f1, const Vector3r& m1, Accumulator& acc) const
 {
 	const int      i = local1[b], j = local2[b];
 	const Vector3r c = k.normal.cross(f1); // (contact point - centre) x f1 = arm n x f1
 	acc.force[i] += f1;
 	acc.force[j] -= f1;
-	acc.torque[i] += k.arm1 * c;
-	acc.torque[j] += k.arm2 * c;
+	acc.torque[i] += k.arm1 * c + m1;
+	acc.torque[j] += k.arm2 * c - m1;
 }
 
 // An intact bond: elastic forces and moments (Eqs. 4-7), then the failure check (Eq. 10) with the tractions of Eqs. 8-9; every
@@ -232,7 +237,7 @@ YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, En
 {
 	const BondType&         type = types[bondType[b]];
 	const ParallelBondRole& r    = *type.role;
-	const auto              s    = type.section; // a copy: the stores below cannot alias it
+	const auto& __restrict__ s   = type.section; // nothing the bond stores aliases it
 	const Real              fn   = r.normalForce(initialPenetration[b] - k.penetration, s);
 	Vector3r&               fs   = shearForce[b];
 	ParallelBondPhys::rotateShear(fs, k.orthonormalAxis, k.twistAxis);
@@ -254,12 +259,8 @@ YADE_BOND_INLINE void ParallelBondEngine::bond(size_t b, const Kinematics& k, En
 			return;
 		}
 	}
-	applyForce(b, k, fn * k.normal - fs, acc);
-	if (r.moments) {
-		const Vector3r moment = mb + mt;
-		acc.torque[local1[b]] -= moment;
-		acc.torque[local2[b]] += moment;
-	}
+	// the moments as sustained by particle 2: particle 1 gets -(mb + mt)
+	applyForce(b, k, fn * k.normal - fs, r.moments ? Vector3r(-(mb + mt)) : Vector3r::Zero(), acc);
 	if (scene->trackEnergy) e.elastic += r.storedEnergy(fn * fn, fs.squaredNorm(), mb.squaredNorm(), mt.squaredNorm(), s);
 }
 
@@ -299,7 +300,7 @@ YADE_BOND_INLINE void ParallelBondEngine::crackFace(size_t b, const Kinematics& 
 	const Real fn = ParallelBondPhys::crackFaceForces(kn, ks, contact[b][2], k.penetration, k.shearIncrement, fs, slip);
 	e.friction += slip;
 	if (scene->trackEnergy) e.contactElastic += ParallelBondPhys::contactEnergy(kn, ks, fn, fs);
-	applyForce(b, k, -fn * k.normal - fs, acc);
+	applyForce(b, k, -fn * k.normal - fs, Vector3r::Zero(), acc);
 }
 
 // The constants of every bond type from its role as it is now (a user may change a role between steps): a few types per lattice.
@@ -401,10 +402,10 @@ void ParallelBondEngine::action()
 		kinematics(first, n, dt, block);
 		for (size_t i = 0; i < n; i++) {
 			const size_t b = first + i;
-			if (bonded[b] < 0 or not computed(b)) continue;
+			if (bonded[b] < 0 or not(allOwn or computed(b))) continue;
 			// a bond across two subdomains is computed on both, with the same arithmetic: its energies and its break count
 			// on the process of its first particle only
-			Energies&        counted = particles[id1[b]].own ? e : elsewhere;
+			Energies&        counted = (allOwn or particles[id1[b]].own) ? e : elsewhere;
 			const Kinematics k       = block[i];
 			if (bonded[b]) bond(b, k, counted, acc);
 			else

@@ -77,6 +77,7 @@ class ParallelBondEngine : public GlobalEngine {
 	size_t                                   layoutBodies = 0, layoutBonds = 0;
 	Real                                     checkedDt        = -1; // O.dt of the last step, to notice a user's change
 	bool                                     needOrientations = false;
+	bool                                     allOwn           = false; // every body is here and integrated here (a serial scene)
 	bool                                     stateChanged     = false; // a bond broke or a contact ended in the last step
 	long                                     removed          = 0;
 
@@ -92,7 +93,7 @@ class ParallelBondEngine : public GlobalEngine {
 	void       crackFace(size_t b, const Kinematics& k, Energies& e, Accumulator& acc);
 	Vector3r   relativeRotation(size_t b, const Vector3r& normal, Real& twist) const;
 	void       breakBond(size_t b, const Kinematics& k, const ParallelBondRole::Release& g, Real energy);
-	void       applyForce(size_t b, const Kinematics& k, const Vector3r& force1, Accumulator& acc) const;
+	void       applyForce(size_t b, const Kinematics& k, const Vector3r& force1, const Vector3r& moment1, Accumulator& acc) const;
 	bool       rolesChanged();
 	void       refreshTypes();
 	void       compact();

@@ -96,6 +96,25 @@ def test_time_step_above_the_critical_one_is_reduced_before_it_diverges(capfd):
     assert moved > 1e-2
 
 
+@pytest.mark.parametrize("name", ["DCB", "ELS"])
+def test_the_presets_time_step_lies_below_the_critical_step_of_their_lattice(name):
+    """The ``fast`` presets' step, 1.2 sqrt(m / k), against the lattice's own highest frequency
+    (Lanczos on its stiffness and masses): below 2 / omega_max reduced by the local damping's
+    force factor sqrt(1 + damping); and the bond engine's Gershgorin bound (``criticalDt``, which it
+    enforces) is a lower bound of 2 / omega_max."""
+    from delam import els, statics
+    if name == "DCB":
+        test = dcb.DCB(dcb.params("fast"))
+    else:
+        test = els.ELS(els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3,
+                                  a0=0.022))
+    assert test.p.dt_safety == dcb.FAST["dt_safety"]
+    critical = 2 / statics.highest_frequency()
+    assert O.dt * math.sqrt(1 + test.p.damping) < critical
+    assert test.engine.criticalDt <= critical * (1 + 1e-6)
+    assert O.dt <= test.engine.criticalDt  # the engine did not have to reduce it
+
+
 @pytest.mark.slow
 def test_undamped_elastic_lattice_keeps_its_energy_for_a_million_steps():
     """A free single-arm lattice vibrating in its bending modes: total energy (kinetic + bonds),

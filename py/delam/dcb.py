@@ -86,12 +86,14 @@ DOF_LETTERS = "xyzXYZ"
 #: each is from LEFM and from its quasi-static limit: doc/results.md.
 #: ``FAST`` and ``ACCURATE`` are what every test's ``fast`` and ``accurate`` presets add: the
 #: controller and its tolerance, and the tip-energy correction, one rule for every test and mode.
-FAST = dict(control=True, tolerance=0.05, tip_correction=True)
+#: Their time step is 1.2 sqrt(m / k) (``packing.stable_dt``), 85% of Gershgorin's bound sqrt(2 m / k) on
+#: the lattice's critical step 2 / omega_max, which it never exceeds: a run's accuracy does not depend
+#: on the step (doc/results.md, "The time step"), its cost is inversely proportional to it.
+FAST = dict(control=True, tolerance=0.05, tip_correction=True, dt_safety=1.2)
 ACCURATE = dict(tolerance=0.02)
 PRESETS = {
     "paper": {},
-    "fast": dict(length=0.10, a0=0.03, target=7e-3, model_rows=2, damping=0.2,
-                 dt_safety=0.9, **FAST),
+    "fast": dict(length=0.10, a0=0.03, target=7e-3, model_rows=2, damping=0.2, **FAST),
 }
 PRESETS["accurate"] = dict(PRESETS["fast"], **ACCURATE)
 
@@ -160,8 +162,11 @@ def check_params(p):
         raise ValueError(f"control must be True or False, got {p.control!r}")
     if not 0 <= p.damping < 1:
         raise ValueError(f"damping must lie in [0, 1), got {p.damping!r}")
-    if p.dt_safety > 1.4:
-        raise ValueError(f"dt_safety must be at most 1.4 (the step sqrt(2 m / k) is the stability bound), got {p.dt_safety}")
+    # sqrt(2 m / k) bounds the undamped critical step; Cundall's damping scales a force by up to 1 + damping
+    if p.dt_safety * math.sqrt(1 + p.damping) > math.sqrt(2):
+        raise ValueError(f"dt_safety must be at most sqrt(2 / (1 + damping)) = {math.sqrt(2 / (1 + p.damping)):.3f} "
+                         f"(the step sqrt(2 m / k) is the undamped stability bound, and local damping raises a "
+                         f"force by up to 1 + damping), got {p.dt_safety}")
     packing.check_criterion(p.criterion, p.alpha, p.eta)
     if not (isinstance(p.interval, int) and p.interval >= 1):
         raise ValueError(f"interval must be an integer >= 1, got {p.interval!r}")

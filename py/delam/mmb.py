@@ -75,7 +75,7 @@ class MMBParams(enf.ENFParams):
 #: quasi-static (``delam.control``); ``accurate`` toward 2%.
 PRESETS = {
     "paper": dict(rate=0.1 / 60, damping=0.0),
-    "fast": dict(model_rows=2, dt_safety=0.9, rate=0.1, **dcb.FAST),
+    "fast": dict(model_rows=2, rate=0.1, **dcb.FAST),
 }
 PRESETS["accurate"] = dict(PRESETS["fast"], **dcb.ACCURATE)
 

@@ -426,3 +426,20 @@ def interface_response(arr, u):
         for key in ("GI", "GII", "failureIndex", "storedEnergy"):
             out[key][sel] = res[key]
     return out
+
+
+def highest_frequency():
+    """The highest angular frequency omega_max [rad/s] of the scene's bonded lattice: the largest
+    eigenvalue of M^-1/2 K M^-1/2 over the DOFs its intact bonds reach (Lanczos, ``eigsh``), K the
+    bonds' stiffness matrix (``stiffness_matrix``), M the particles' masses and moments of inertia.
+    Leap-frog without damping is stable for O.dt < 2 / omega_max."""
+    from scipy.sparse.linalg import eigsh
+    k = stiffness_matrix()
+    mass = np.zeros(k.shape[0])
+    for b in O.bodies:
+        if b is not None:
+            mass[6 * b.id:6 * b.id + 6] = tuple(b.state.mass for _ in range(3)) + tuple(b.state.inertia)
+    free = np.flatnonzero((k.diagonal() > 0) & (mass > 0))
+    scale = diags(1 / np.sqrt(mass[free]))
+    a = scale @ k[free][:, free] @ scale
+    return float(np.sqrt(eigsh(a, k=1, which="LA", return_eigenvectors=False, tol=1e-8)[0]))
