@@ -89,6 +89,9 @@ def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), role
                ([collider] if collider is not None else []) +
                [loop] + list(controllers) + [LatticeIntegrator(damping=damping, label="newton")] + list(runners))
     check_engines(engines, roles)
+    # With the bonds in the engine and no collider, the loop is left nothing (but what a user adds):
+    # on one thread it spares each step a parallel region with nothing in it.
+    loop.ompThreads = 1 if bond_engine is not None and collider is None else -1
     O.engines = engines
     if bond_engine is not None:
         bond_engine.adopt()  # after the collider is in place: bonds it could see stay interactions
