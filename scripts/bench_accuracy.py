@@ -32,10 +32,10 @@ import numpy as np
 LADDER = dict(dt_safety=0.6, rate=1.0, control=False)
 CASES = {
     "reference (0.25 m/s)": dict(LADDER, rate=0.25),
-    "fast preset (controlled, 5%, dt safety 0.9)": {},
-    "accurate preset (controlled, 2%, dt safety 0.9)": dict(tolerance=0.02),
-    "fixed 0.5 m/s, dt safety 0.9 (the former fast preset)": dict(control=False, rate=0.5),
-    "fixed 0.3 m/s, dt safety 0.9 (the former accurate preset)": dict(control=False, rate=0.3),
+    "fast preset (controlled, 5%, dt safety 1.2)": {},
+    "accurate preset (controlled, 2%, dt safety 1.2)": dict(tolerance=0.02),
+    "fixed 0.5 m/s, dt safety 0.9 (the former fast preset)": dict(control=False, rate=0.5, dt_safety=0.9),
+    "fixed 0.3 m/s, dt safety 0.9 (the former accurate preset)": dict(control=False, rate=0.3, dt_safety=0.9),
     "ladder base (1 m/s)": dict(LADDER),
     "rate 0.5 m/s": dict(LADDER, rate=0.5),
     "rate 2 m/s": dict(LADDER, rate=2.0),
