@@ -144,6 +144,7 @@ void ParallelBondEngine::layout(size_t nBodies)
 // under yade.mpy a subdomain's own bonds and those to the copies of its neighbours' particles.
 YADE_BOND_INLINE bool ParallelBondEngine::computed(size_t b) const
 {
+	if (allOwn) return true;
 	const Particle &p1 = particles[id1[b]], &p2 = particles[id2[b]];
 	return p1.here and p2.here and (p1.own or p2.own);
 }
@@ -402,7 +403,7 @@ void ParallelBondEngine::action()
 		kinematics(first, n, dt, block);
 		for (size_t i = 0; i < n; i++) {
 			const size_t b = first + i;
-			if (bonded[b] < 0 or not(allOwn or computed(b))) continue;
+			if (bonded[b] < 0 or not computed(b)) continue;
 			// a bond across two subdomains is computed on both, with the same arithmetic: its energies and its break count
 			// on the process of its first particle only
 			Energies&        counted = (allOwn or particles[id1[b]].own) ? e : elsewhere;

@@ -248,7 +248,7 @@ def test_the_runs_distance_from_quasi_static_vanishes_as_its_rate_falls(tmp_path
         out[rate] = s
     slow, fast = out[0.1], out[1.0]
     # after the peak each of this 2-layer lattice's breaks is a large jump, and the slow run's checks
-    # there move by a few tenths of a percent with the rounding of one sum (0.6% to 2.1% RMS)
+    # there move with the rounding of one sum (the CHANGELOG of 2026-12-22)
     assert abs(slow["quasi_static_peak"]) < 0.03 and slow["quasi_static_rms"] < 0.03
     assert abs(fast["quasi_static_peak"]) > 2 * abs(slow["quasi_static_peak"])
     assert "WARNING" in report.summary_line(fast) and "WARNING" not in report.summary_line(slow)

@@ -435,10 +435,10 @@ def highest_frequency():
     Leap-frog without damping is stable for O.dt < 2 / omega_max."""
     from scipy.sparse.linalg import eigsh
     k = stiffness_matrix()
-    mass = np.zeros(k.shape[0])
+    mass = np.zeros((k.shape[0] // 6, 6))
     for b in O.bodies:
-        if b is not None:
-            mass[6 * b.id:6 * b.id + 6] = tuple(b.state.mass for _ in range(3)) + tuple(b.state.inertia)
+        mass[b.id] = (b.state.mass,) * 3 + tuple(b.state.inertia)
+    mass = mass.ravel()
     free = np.flatnonzero((k.diagonal() > 0) & (mass > 0))
     scale = diags(1 / np.sqrt(mass[free]))
     a = scale @ k[free][:, free] @ scale
