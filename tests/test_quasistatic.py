@@ -4,6 +4,7 @@ These check the lattice itself, without inertia: calibration, strength (Eq. 9), 
 and the tip-energy correction together: an error in the interface energies moves the
 initiation loads by about half of it (P ~ G^1/2) and the DCB's propagation branch by three
 quarters (P ~ G^3/4)."""
+import dataclasses
 import math
 
 import numpy as np
@@ -80,6 +81,23 @@ def test_tip_correction_takes_out_the_bond_spacing(make, layers):
     if make is _short_dcb:
         plain = [_first_primary_error(make(n, tip_correction=False)) for n in layers]
         assert plain[0] - plain[1] > 0.03
+
+
+@pytest.mark.parametrize("kn", [1.2e12, 1.2e11], ids=["stiff", "soft"])
+def test_the_tip_share_of_a_long_dcb_is_that_of_its_cut_ligament(kn, monkeypatch):
+    """The tip-energy share is measured on the specimen cut to 10 decay lengths of ligament
+    (``DCB.tip_specimen``): on the paper's 180 mm DCB (2-row slice), at the paper's interface and
+    at a tenth of its stiffness (decay length 3.2 and 5.3 mm), it is the whole specimen's within
+    0.5% (the measurement's own resolution: which of two nearly equal breaks comes first), while a
+    cut at one decay length is off by more than 3% at the paper's."""
+    p = dcb.params("accurate", length=0.18, a0=0.05, target=12e-3, kn=kn)
+    cut = dcb.DCB(p)
+    assert cut.tip_specimen().length < 0.6 * p.length
+    whole = quasistatic.tip_energy_share(dcb.DCB(dataclasses.replace(p, tip_correction=False)))
+    assert cut.eta == pytest.approx(whole, rel=0.005)
+    if kn == 1.2e12:
+        monkeypatch.setattr(dcb, "TIP_LIGAMENT", 1.0)
+        assert abs(dcb.DCB(p).eta / whole - 1) > 0.03
 
 
 @pytest.mark.parametrize("make", [_short_dcb, _short_enf], ids=["DCB", "ENF"])

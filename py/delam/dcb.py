@@ -89,6 +89,10 @@ DOF_LETTERS = "xyzXYZ"
 #: Their time step is 1.2 sqrt(m / k) (``packing.stable_dt``), 85% of Gershgorin's bound sqrt(2 m / k) on
 #: the lattice's critical step 2 / omega_max, which it never exceeds: a run's accuracy does not depend
 #: on the step (doc/results.md, "The time step"), its cost is inversely proportional to it.
+#: The tip-energy share is measured on a ligament this many decay lengths long (``DCB.tip_specimen``;
+#: the arm's deflection there is e^-10 of the tip's), beyond the cells the measurement grows the
+#: crack over (``quasistatic.TIP_SKIP`` + ``TIP_CELLS``).
+TIP_LIGAMENT = 10.0
 FAST = dict(control=True, tolerance=0.05, tip_correction=True, dt_safety=1.2)
 ACCURATE = dict(tolerance=0.02)
 PRESETS = {
@@ -192,6 +196,10 @@ class DCB:
         self.h = p.thickness / 2
         self.d = self.h / p.layers
         self.x_load = self._crack_origin()  # where a0 is measured from (the DCB's load line)
+        self.eta = 1.0  # the interface energies' tip-energy share [-] (tip_correction)
+        short = self.tip_specimen() if p.tip_correction else p
+        if short is not p:  # measured first, on its own scene (tip_energy_share reads the current one)
+            self.eta = quasistatic.tip_energy_share(type(self)(short))
         O.reset()
         self.lam = packing.generate(
             p.length, model_width(p), self.h, layers=p.layers, a0=self.x_load + p.a0,
@@ -208,11 +216,11 @@ class DCB:
         self._boundary_conditions()
         self.collider = self._contact_detection()
         self.lam.law.recordBreaks = True
-        self.eta = 1.0
         if p.tip_correction:
             # A brittle bond at a spacing that does not resolve the tip releases more than it held (the
             # lattice's snap): with eta G_c its critical states meet G = G_c by its own compliance.
-            self.eta = quasistatic.tip_energy_share(self)
+            if short is p:
+                self.eta = quasistatic.tip_energy_share(self)
             for name, role in self.lam.roles.items():
                 if name.startswith(("primary", "softening")):
                     role.GIc, role.GIIc = role.GIc * self.eta, role.GIIc * self.eta
@@ -232,6 +240,19 @@ class DCB:
         self.bonded_length = p.length - self.x_load - p.a0
         self.n_primary, self.n_soft = self.lam.bond_counts["primary"], n_soft
         self.theory = {c: self._theory(corrected=(c == "CBT")) for c in ("SBT", "CBT")}
+
+    def tip_specimen(self):
+        """Parameters of the specimen the tip-energy share (``quasistatic.tip_energy_share``) is
+        measured on: this one, cut to a ligament of ``TIP_LIGAMENT`` decay lengths of the arm on its
+        interface (``lefm.foundation_decay_length``) beyond the cells the measurement grows the crack
+        over, where its own is longer. The share is the tip's: what lies further carries nothing the
+        tip feels (doc/results.md, "The tip-energy rule"), and a long specimen's break sequence costs
+        its whole lattice's statics for every break."""
+        p = self.p
+        ligament = TIP_LIGAMENT * lefm.foundation_decay_length(p.E1, p.E2, self.h, p.kn)
+        ligament += (quasistatic.TIP_SKIP + quasistatic.TIP_CELLS) * self.d
+        length = self.x_load + p.a0 + ligament
+        return p if length >= p.length else replace(p, length=length, tip_correction=False, vtk="")
 
     def install_engines(self, fast_bonds=None):
         """Set the scene's engine list from what it needs (``delam.engines.install``): damping,

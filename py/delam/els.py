@@ -87,6 +87,11 @@ class ELS(dcb.DCB):
         check_non_negative("contact_margin", p.contact_margin)
         super().__init__(p)
 
+    def tip_specimen(self):
+        """The specimen itself: its clamp is at the far end, and cutting the ligament would move it
+        toward the tip."""
+        return self.p
+
     def _groups(self):
         p = self.p
         return {**super()._groups(), "clamp": (p.length - p.clamp, p.length, "both")}  # DCB's load line

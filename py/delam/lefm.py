@@ -15,6 +15,17 @@ def root_rotation(E11, E22, G13, h):
     return chi * h, 0.42 * chi * h
 
 
+
+def foundation_decay_length(E11, E22, h, kn):
+    """Length [m] over which a DCB arm's deflection ahead of the crack tip decays by e: 1 / lambda of
+    the arm (thickness *h*, bending stiffness E11 h^3 / 12 per width) on an elastic foundation
+    (Kanninen's augmented DCB), lambda^4 = 3 k / (E11 h^3). The foundation is the arm's transverse
+    half-thickness (2 E22 / h per area) in series with the interface's half-spring (2 *kn*, kn in
+    Pa/m): 1 / k = h / (2 E22) + 1 / (2 kn). Beyond a few decay lengths the ligament carries
+    nothing the tip feels."""
+    k = 1 / (h / (2 * E22) + 1 / (2 * kn))
+    return (E11 * h ** 3 / (3 * k)) ** 0.25
+
 class Reference:
     """What the three tests share: stiffness and initiation from compliance(a) and critical_load(a)."""
 

@@ -169,7 +169,11 @@ def first_break_load(test):
     return float(crack_growth(test, breaks=1, until=math.inf)[0, 1])
 
 
-def tip_energy_share(test, cells=2, skip=1):
+#: Cells (particle diameters along x) of crack growth the tip-energy share leaves out, then measures over.
+TIP_SKIP, TIP_CELLS = 1, 2
+
+
+def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     """Share eta of G_c that every interface bond is given so that the lattice's critical states
     meet Griffith's balance by the lattice's own compliance, G = P^2/2 dC/dA = G_c.
 
