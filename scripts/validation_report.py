@@ -64,7 +64,7 @@ def evaluate(p, cbt, prefix, desc, rows):
     static = report.run_against_static(None, rows, table)
     disp, load = table[:, 0], report.averaged(table[:, 1], static["ring_period"])
     steps, wall = cost(prefix, desc)
-    return dict(report.against_theory(cbt, p.length, disp, load), **static, steps=steps, wall=wall,
+    return dict(report.against_theory(cbt, p.length, disp, load, static["ring_period"]), **static, steps=steps, wall=wall,
                 curve=(disp, load))
 
 

@@ -1,6 +1,7 @@
 """The LEFM references against the published table (../shared/reference/lefm-references.md)."""
 import math
 
+import numpy as np
 import pytest
 
 from delam import lefm
@@ -85,3 +86,41 @@ def test_enf_references_are_beam_theory_and_irwin_kies():
     assert ddelta(0.98 * limit) < 0 < ddelta(1.02 * limit)
     corrected = lefm.ENF(E, 8e9, 6e9, h, B, L, 0.0375, 856.0)
     assert corrected.delta_II == pytest.approx(0.42 * lefm.root_rotation(E, 8e9, 6e9, h)[0], rel=1e-12)
+
+
+def test_the_displacement_control_curve_is_the_initiation_line_then_the_branch():
+    """``lefm.displacement_control_load``: before the peak the initiation line delta / C(a0), its
+    largest load CBT's P_c, on a stable branch (the DCB) the propagation load, and where the branch
+    snaps back (an ELS with a0 = 0.3 L) a fall at the peak displacement to the longer crack's line."""
+    t = lefm.DCB(**DCB)
+    p_c, d_c = t.peak
+    delta = np.linspace(0.0, 3 * d_c, 3001)
+    load = lefm.displacement_control_load(t, delta, 0.15)
+    before = delta < d_c
+    np.testing.assert_allclose(load[before], delta[before] / t.compliance(t.a0), rtol=1e-12)
+    assert load.max() == pytest.approx(p_c, rel=2e-3)
+    after = delta > 1.2 * d_c
+    np.testing.assert_allclose(load[after], lefm.propagation_load_at(t, delta[after], 0.15), rtol=3e-3)
+    short = lefm.ELS(**dict(ELS, a0=0.3 * ELS["L"]))
+    p_c, d_c = short.peak
+    assert lefm.displacement_control_load(short, [0.999 * d_c], ELS["L"])[0] == pytest.approx(0.999 * p_c, rel=1e-9)
+    assert lefm.displacement_control_load(short, [1.001 * d_c], ELS["L"])[0] < 0.9 * p_c
+
+
+def test_a_ring_averaged_peak_is_measured_against_lefm_averaged_alike():
+    """A run 5% over CBT with a ring on it, averaged over its ring (two periods), is 5% over CBT
+    averaged alike, whether its ring's measured period is 10 or 150 samples: the window rounds
+    off the theory's sharp peak as much as the run's. Against CBT's own peak the same run reads
+    differently by more than 2% at the two windows."""
+    from delam import report
+    t = lefm.DCB(**DCB)
+    disp = np.linspace(0.0, 2.5 * t.peak[1], 2000) * 1e3  # mm
+    base = 1.05 * lefm.displacement_control_load(t, disp * 1e-3, 0.15)
+    seen, plain = [], []
+    for period in (10.0, 150.0):
+        ring = 0.02 * t.peak[0] * np.sin(2 * np.pi * np.arange(len(disp)) / period)
+        load = report.averaged(base + ring, period)
+        seen.append(report.against_theory(t, 0.15, disp, load, period)["peak_load_error"])
+        plain.append(report.against_theory(t, 0.15, disp, load)["peak_load_error"])
+    assert seen == pytest.approx([0.05, 0.05], abs=0.003)
+    assert abs(plain[0] - plain[1]) > 0.02

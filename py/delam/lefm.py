@@ -234,6 +234,22 @@ def branch(theory, a_max, n=400):
     return (np.r_[0.0, delta], np.r_[0.0, p], np.r_[theory.a0, a])
 
 
+def displacement_control_load(theory, delta, a_max, n=400):
+    """LEFM load [N] at load-point displacements *delta* [m] under displacement control: P = delta
+    / C(a) at the crack length a that the displacement has grown the crack to from a0 (up to
+    *a_max* [m]): the crack passes every length whose critical displacement delta_c(a) it has
+    reached, the initiation line before the peak. Where the branch snaps back (an unstable crack,
+    as the ELS's short one) the crack jumps at once to the first length whose delta_c is higher
+    and the load falls there, as the lattice's limit does (``quasistatic.displacement_control``);
+    between the *n* lengths computed, C is linear in delta."""
+    a = np.linspace(theory.a0, a_max, n)
+    c = np.array([theory.compliance(x) for x in a])
+    reached = np.maximum.accumulate(np.array([theory.critical_load(x) for x in a]) * c)
+    last = np.r_[reached[1:] > reached[:-1], True]  # the longest crack of each displacement
+    delta = np.asarray(delta, float)
+    return delta / np.interp(delta, reached[last], c[last], left=c[0])
+
+
 def propagation_load_at(theory, delta, a_max):
     """LEFM load [N] on the propagation branch at load-point displacements *delta* [m]
     (NaN where the branch does not reach, or before the peak)."""

@@ -469,7 +469,8 @@ def run(test, prefix, interval=None, quiet=False):
     breaks.write_record(record, prefix + "-breaks.csv")
     report.plot(test, table, prefix + ".png")
     ids = record["ids"]
-    s = dict(report.against_cbt(test, table[:, 0], report.averaged(table[:, 1], report.ring_period(table))), wall=wall, steps=O.iter,
+    period = report.ring_period(table)
+    s = dict(report.against_cbt(test, table[:, 0], report.averaged(table[:, 1], period), period), wall=wall, steps=O.iter,
              processes=size, particles=test.lam.n_particles, bonds=test.lam.n_bonds, breaks=int(len(ids)),
              crossing_bonds=crossing, crossing_breaks=int(np.count_nonzero(sub[ids[:, 0]] != sub[ids[:, 1]])),
              bonds_held=held)

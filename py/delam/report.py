@@ -82,14 +82,22 @@ def static_curve(rows, disp):
     return np.asarray(disp, float) * s_load[state] / s_disp[state]
 
 
-def against_theory(theory, a_max, disp, load):
+def against_theory(theory, a_max, disp, load, period=math.nan):
     """Peak load [N] and displacement [mm] of the curve (*disp* [mm], *load* [N]), their
     deviations from the peak of an LEFM *theory* (``delam.lefm``, crack growing to *a_max* [m]),
     and the RMS deviation from its propagation branch for displacements from 1.3 x that at the
-    peak (nan if the curve ends before)."""
+    peak (nan if the curve ends before).
+
+    Where the run's load was ``averaged`` over its ring's *period* [samples], the peak load is
+    measured against the theory's displacement-control curve (``lefm.displacement_control_load``)
+    sampled at the run's samples and averaged alike, as ``against_static`` measures it against the
+    limit: the mean rounds off the theory's sharp peak as much as the run's, and the window, which
+    each run measures for itself, drops out."""
     k = int(np.argmax(load))
     p_peak, d_peak = load[k], disp[k]
     p_c, d_c = theory.peak
+    if math.isfinite(period):
+        p_c = averaged(lefm.displacement_control_load(theory, np.asarray(disp, float) * 1e-3, a_max), period).max()
     prop = disp >= 1.3 * d_peak
     ref = lefm.propagation_load_at(theory, disp[prop] * 1e-3, a_max)
     ok = np.isfinite(ref)
@@ -161,9 +169,10 @@ def run_against_static_line(test, s):
             f"{100 * s['crack_start_error']:+.1f}% of the limit's displacement")
 
 
-def against_cbt(test, disp, load):
-    """``against_theory`` with the CBT of *test*: the curve's peak and propagation branch."""
-    return against_theory(test.theory["CBT"], test.crack_limit, disp, load)
+def against_cbt(test, disp, load, period=math.nan):
+    """``against_theory`` with the CBT of *test*: the curve's peak and propagation branch (the peak
+    against CBT's averaged alike where the load was averaged over a ring's *period* [samples])."""
+    return against_theory(test.theory["CBT"], test.crack_limit, disp, load, period)
 
 
 def kinetic_ratio(test, table):
@@ -187,7 +196,7 @@ def summary(test, table, wall, steps):
     running median alone (``peak_unaveraged`` [N]): what the ring adds to it."""
     period = ring_period(table)
     disp, load = table[:, 0], averaged(table[:, 1], period)
-    s = against_cbt(test, disp, load)
+    s = against_cbt(test, disp, load, period)
     d_peak = s["peak_displacement"]
     early = (disp > 0.05 * d_peak) & (disp < 0.5 * d_peak)
     stiff = np.polyfit(disp[early], load[early], 1)[0] if np.count_nonzero(early) > 2 else math.nan
