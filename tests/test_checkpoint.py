@@ -64,6 +64,27 @@ def test_resumed_run_gives_the_uninterrupted_curve_and_breaks(case, tmp_path):
         assert np.array_equal(resumed[key], whole_breaks[key]), key
 
 
+def test_a_resumed_run_takes_its_tip_share_from_the_checkpoint(tmp_path, monkeypatch):
+    """Resuming (``runner.run_test(resume=True)``) does not measure the tip-energy share again (on
+    the paper's full-width DCB that is a 23-minute break sequence): the checkpoint holds it, the
+    scene file the bonds' energies scaled by it, and the resumed run's summary reports it."""
+    from delam import quasistatic
+    p = dcb.params("paper", **dict(SMALL, target=0.6e-3), tip_correction=True)
+    prefix = str(tmp_path / "run")
+    t, _, ckpt = _run(p, dcb.DCB, prefix, steps=1000)
+    assert 0.3 < t.eta < 1
+    ckpt.save()
+    assert runner.Checkpoint.saved(prefix)["tip_share"] == t.eta
+
+    def measured(*args, **kw):
+        raise AssertionError("the tip share was measured again")
+
+    monkeypatch.setattr(quasistatic, "tip_energy_share", measured)
+    t2, _, summary = runner.run_test(p, dcb.DCB, prefix, quiet=True, checkpoint=0, resume=True)
+    assert t2.eta == t.eta and summary["tip_share"] == t.eta
+    assert summary["steps"] > 1000
+
+
 def test_a_checkpoint_pair_from_two_runs_is_refused(tmp_path):
     """The scene file and the JSON must come from one save."""
     p = dcb.params("paper", **SMALL)

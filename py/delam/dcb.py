@@ -189,7 +189,10 @@ class DCB:
     displacement_name = "opening displacement"
     front_roles = ("primary",)  # the roles whose failure advances the crack (delam.control)
 
-    def __init__(self, p):
+    def __init__(self, p, tip_share=None):
+        """*tip_share*: the interface energies' tip-energy share if it is known (a checkpoint's, on
+        resuming a run): with ``tip_correction`` it is given to the bonds without being measured
+        again."""
         check_params(p)
         self.p, self.engine = p, None  # the bond engine comes with install_engines, after the statics below
         self.rate = p.rate  # the load line's speed now [m/s] (a controller changes it, _change_rate)
@@ -197,7 +200,10 @@ class DCB:
         self.d = self.h / p.layers
         self.x_load = self._crack_origin()  # where a0 is measured from (the DCB's load line)
         self.eta = 1.0  # the interface energies' tip-energy share [-] (tip_correction)
-        short = self.tip_specimen() if p.tip_correction else p
+        known = p.tip_correction and tip_share is not None
+        if known:
+            self.eta = float(tip_share)
+        short = self.tip_specimen() if p.tip_correction and not known else p
         if short is not p:  # measured first, on its own scene (tip_energy_share reads the current one)
             self.eta = quasistatic.tip_energy_share(type(self)(short))
         O.reset()
@@ -219,7 +225,7 @@ class DCB:
         if p.tip_correction:
             # A brittle bond at a spacing that does not resolve the tip releases more than it held (the
             # lattice's snap): with eta G_c its critical states meet G = G_c by its own compliance.
-            if short is p:
+            if short is p and not known:
                 self.eta = quasistatic.tip_energy_share(self)
             for name, role in self.lam.roles.items():
                 if name.startswith(("primary", "softening")):

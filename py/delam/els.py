@@ -83,9 +83,9 @@ class ELS(dcb.DCB):
     loaded_arms = ("upper", "lower")
     direction = -1.0
 
-    def __init__(self, p):
+    def __init__(self, p, tip_share=None):
         check_non_negative("contact_margin", p.contact_margin)
-        super().__init__(p)
+        super().__init__(p, tip_share)
 
     def tip_specimen(self):
         """The specimen itself: its clamp is at the far end, and cutting the ligament would move it

@@ -66,7 +66,7 @@ class ENF(els.ELS):
     loaded_arms = ("upper",)
     direction = -1.0
 
-    def __init__(self, p):
+    def __init__(self, p, tip_share=None):
         check_positive("half_span", p.half_span)
         check_positive("overhang", p.overhang)
         if p.length < 2 * (p.half_span + p.overhang) - 1e-12:
@@ -74,7 +74,7 @@ class ENF(els.ELS):
                              f"2 (half_span + overhang) = {2 * (p.half_span + p.overhang)}")
         if not 0 < p.a0 < p.half_span:
             raise ValueError(f"a0 ({p.a0}) must lie between the roller and mid-span: (0, half_span = {p.half_span})")
-        super().__init__(p)
+        super().__init__(p, tip_share)
 
     def _column(self, x):
         """x [m] of the particle column of even rows nearest to *x*."""

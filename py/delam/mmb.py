@@ -98,7 +98,7 @@ class MMB(enf.ENF):
     loaded_arms = ("upper",)
     direction = 1.0
 
-    def __init__(self, p):
+    def __init__(self, p, tip_share=None):
         check_positive("half_span", p.half_span)
         check_positive("overhang", p.overhang)
         check_positive("lever_mass", p.lever_mass)
@@ -114,7 +114,7 @@ class MMB(enf.ENF):
         if p.length < 2 * p.half_span + p.overhang - 1e-12:
             raise ValueError(f"length ({p.length}) must hold the span and the overhang, "
                              f"2 half_span + overhang = {2 * p.half_span + p.overhang}")
-        els.ELS.__init__(self, p)
+        els.ELS.__init__(self, p, tip_share)
 
     _crack_origin = dcb.DCB._crack_origin  # the hinge line, as the DCB's load line
 

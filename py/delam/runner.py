@@ -365,10 +365,20 @@ class Checkpoint:
         O.save(scene + ".tmp.bin.gz")
         with open(state + ".tmp", "w") as f:
             json.dump(dict(iter=O.iter, rows=self.recorder.rows, test=self.test.checkpoint_state(),
+                           tip_share=getattr(self.test, "eta", 1.0),
                            params=asdict(self.test.p), check=self.check.state() if self.check else None,
                            controller=self.controller.state() if self.controller else None), f)
         os.replace(scene + ".tmp.bin.gz", scene)
         os.replace(state + ".tmp", state)
+
+    @staticmethod
+    def saved(prefix):
+        """The Python-state dict of PREFIX's checkpoint (``save``), {} if there is none."""
+        path = prefix + "-checkpoint.json"
+        if not os.path.exists(path):
+            return {}
+        with open(path) as f:
+            return json.load(f)
 
     def remove(self):
         """Delete the pair (the run it was for has finished)."""
@@ -432,7 +442,8 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
     process exits with status 128 + the signal's number; a run that reaches its target deletes
     its checkpoint."""
     t0 = time.time()
-    test = test_class(p)
+    # resuming: the scene file holds the bonds' energies, the tip share need not be measured again
+    test = test_class(p, Checkpoint.saved(prefix).get("tip_share") if resume else None)
     rec, check, controller, ckpt = attach(test, prefix, quiet, checkpoint)
     if resume:
         ckpt.load()
