@@ -67,7 +67,8 @@ def test_resumed_run_gives_the_uninterrupted_curve_and_breaks(case, tmp_path):
 def test_a_resumed_run_takes_its_tip_share_from_the_checkpoint(tmp_path, monkeypatch):
     """Resuming (``runner.run_test(resume=True)``) does not measure the tip-energy share again (on
     the paper's full-width DCB that is a 23-minute break sequence): the checkpoint holds it, the
-    scene file the bonds' energies scaled by it, and the resumed run's summary reports it."""
+    scene file the bonds' energies scaled by it, and the resumed run's summary reports it; the
+    critical states it was measured on come back with it (``quasistatic.TipShare.start``)."""
     from delam import quasistatic
     p = dcb.params("paper", **dict(SMALL, target=0.6e-3), tip_correction=True)
     prefix = str(tmp_path / "run")
@@ -82,6 +83,7 @@ def test_a_resumed_run_takes_its_tip_share_from_the_checkpoint(tmp_path, monkeyp
     monkeypatch.setattr(quasistatic, "tip_energy_share", measured)
     t2, _, summary = runner.run_test(p, dcb.DCB, prefix, quiet=True, checkpoint=0, resume=True)
     assert t2.eta == t.eta and summary["tip_share"] == t.eta
+    assert len(t.tip.start) > 0 and np.array_equal(t2.tip.start, t.tip.start)  # the limit's start too
     assert summary["steps"] > 1000
 
 

@@ -93,11 +93,36 @@ def test_the_tip_share_of_a_long_dcb_is_that_of_its_cut_ligament(kn, monkeypatch
     p = dcb.params("accurate", length=0.18, a0=0.05, target=12e-3, kn=kn)
     cut = dcb.DCB(p)
     assert cut.tip_specimen().length < 0.6 * p.length
-    whole = quasistatic.tip_energy_share(dcb.DCB(dataclasses.replace(p, tip_correction=False)))
+    whole = quasistatic.tip_energy_share(dcb.DCB(dataclasses.replace(p, tip_correction=False))).share
     assert cut.eta == pytest.approx(whole, rel=0.005)
     if kn == 1.2e12:
         monkeypatch.setattr(dcb, "TIP_LIGAMENT", 1.0)
         assert abs(dcb.DCB(p).eta / whole - 1) > 0.03
+
+
+@pytest.mark.parametrize("make", [_short_dcb, _short_enf], ids=["DCB", "ENF"])
+def test_the_tip_shares_break_sequence_is_the_corrected_lattices_limit(make, monkeypatch):
+    """The critical states the tip share was measured on (``TipShare.start``: the sequence at
+    eta = 1, every load and displacement times sqrt(eta)) are the corrected lattice's own: its break
+    sequence breaks the same bonds in the same order at the same loads and displacements, in mode
+    I and in mode II (whose crack faces press). So a run's summary has its peak against the
+    limit's at no extra cost (``report.start_against_static``): a curve 5% over the limit's (ring
+    averaged alike) reads +5%, and a curve whose peak lies past those states reads nothing."""
+    monkeypatch.setattr(dcb, "TIP_LIGAMENT", 1e3)  # measured on this very lattice, not cut
+    t = make(3)
+    assert t.tip_specimen() is t.p
+    start = t.tip.start
+    rows = quasistatic.crack_growth(t, breaks=len(start), until=math.inf)
+    assert np.count_nonzero(start[:, 3]) > 3 and len(rows) == len(start)
+    assert np.array_equal(rows[:, 2:4], start[:, 2:4])
+    assert np.allclose(rows[:, :2], start[:, :2], rtol=1e-6, atol=0)
+    assert np.allclose(rows[:, 4:].sum(0), start[:, 4:].sum(0), rtol=1e-6)
+    s_disp, _ = quasistatic.displacement_control(start)
+    disp = np.linspace(0, s_disp[-1], 400)
+    run = 1.05 * report.averaged(report.static_curve(start, disp), 7.0)
+    assert report.start_against_static(t, disp, run, 7.0) == pytest.approx(0.05, abs=1e-9)
+    later = np.r_[run, run.max() * 1.1]  # its peak beyond the last state
+    assert math.isnan(report.start_against_static(t, np.r_[disp, 1.2 * s_disp[-1]], later, 7.0))
 
 
 @pytest.mark.parametrize("make", [_short_dcb, _short_enf], ids=["DCB", "ENF"])

@@ -191,21 +191,21 @@ class DCB:
 
     def __init__(self, p, tip_share=None):
         """*tip_share*: the interface energies' tip-energy share if it is known (a checkpoint's, on
-        resuming a run): with ``tip_correction`` it is given to the bonds without being measured
-        again."""
+        resuming a run), a number or a ``quasistatic.TipShare``: with ``tip_correction`` it is given
+        to the bonds without being measured again."""
         check_params(p)
         self.p, self.engine = p, None  # the bond engine comes with install_engines, after the statics below
         self.rate = p.rate  # the load line's speed now [m/s] (a controller changes it, _change_rate)
         self.h = p.thickness / 2
         self.d = self.h / p.layers
         self.x_load = self._crack_origin()  # where a0 is measured from (the DCB's load line)
-        self.eta = 1.0  # the interface energies' tip-energy share [-] (tip_correction)
+        self.tip = quasistatic.TipShare(1.0)  # the interface energies' tip-energy share (tip_correction)
         known = p.tip_correction and tip_share is not None
         if known:
-            self.eta = float(tip_share)
+            self.tip = tip_share if isinstance(tip_share, quasistatic.TipShare) else quasistatic.TipShare(float(tip_share))
         short = self.tip_specimen() if p.tip_correction and not known else p
         if short is not p:  # measured first, on its own scene (tip_energy_share reads the current one)
-            self.eta = quasistatic.tip_energy_share(type(self)(short))
+            self.tip = quasistatic.tip_energy_share(type(self)(short))
         O.reset()
         self.lam = packing.generate(
             p.length, model_width(p), self.h, layers=p.layers, a0=self.x_load + p.a0,
@@ -226,7 +226,7 @@ class DCB:
             # A brittle bond at a spacing that does not resolve the tip releases more than it held (the
             # lattice's snap): with eta G_c its critical states meet G = G_c by its own compliance.
             if short is p and not known:
-                self.eta = quasistatic.tip_energy_share(self)
+                self.tip = quasistatic.tip_energy_share(self)
             for name, role in self.lam.roles.items():
                 if name.startswith(("primary", "softening")):
                     role.GIc, role.GIIc = role.GIc * self.eta, role.GIIc * self.eta
@@ -246,6 +246,12 @@ class DCB:
         self.bonded_length = p.length - self.x_load - p.a0
         self.n_primary, self.n_soft = self.lam.bond_counts["primary"], n_soft
         self.theory = {c: self._theory(corrected=(c == "CBT")) for c in ("SBT", "CBT")}
+
+    @property
+    def eta(self):
+        """The share eta of G_c the interface bonds were given [-] (``tip``; 1 without the tip-energy
+        correction)."""
+        return self.tip.share
 
     def tip_specimen(self):
         """Parameters of the specimen the tip-energy share (``quasistatic.tip_energy_share``) is

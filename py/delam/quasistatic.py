@@ -11,10 +11,12 @@ load-point move, ``static_load(f)`` the load [N] from the nodal forces. On that:
   rate goes to zero;
 - ``solve``: one such static solution, the pressed crack faces found by an active set;
 - ``tip_energy_share``: the share of G_c that gives the lattice's critical states Griffith's balance
-  by its own compliance (the tip-energy correction of ``DCBParams.tip_correction``);
+  by its own compliance (the tip-energy correction of ``DCBParams.tip_correction``), with the
+  limit's first critical states it was measured on;
 - ``displacement_control``: the curve that the critical states give under displacement control;
 - ``loading_frequency``: the Rayleigh frequency of the static loading mode (``delam.control``).
 """
+import dataclasses
 import itertools
 import math
 from types import SimpleNamespace
@@ -151,16 +153,20 @@ def crack_growth(test, breaks=100, until=None):
     [mm from the load line], 1 for a primary bond, 0 for a softening bond, its G_I and G_II
     [J/m^2]) at each critical state; ``displacement_control`` makes the curve."""
     _, arr = statics.interface_bonds()
-    cp, primary = arr["cp"], arr["primary"]
     until = (test.target if until is None else until) * 1e3  # mm, as the unit opening
     rows = []
     for b in itertools.islice(break_sequence(test), breaks):  # no solve beyond the last break asked for
         if b["scale"] > until:
             break
-        j, s2 = b["bond"], b["scale"] ** 2
-        rows.append((b["scale"], b["load"], (cp[j, 0] - test.x_load) * 1e3, float(primary[j]),
-                     b["response"]["GI"][j] * s2, b["response"]["GII"][j] * s2))
+        rows.append(_critical_state(test, arr, b))
     return np.array(rows)
+
+
+def _critical_state(test, arr, b):
+    """The ``crack_growth`` row of the break *b* (``break_sequence``) of the interface bonds *arr*."""
+    j, s2 = b["bond"], b["scale"] ** 2
+    return (b["scale"], b["load"], (arr["cp"][j, 0] - test.x_load) * 1e3, float(arr["primary"][j]),
+            b["response"]["GI"][j] * s2, b["response"]["GII"][j] * s2)
 
 
 def first_break_load(test):
@@ -173,9 +179,21 @@ def first_break_load(test):
 TIP_SKIP, TIP_CELLS = 1, 2
 
 
+@dataclasses.dataclass(frozen=True)
+class TipShare:
+    """What ``tip_energy_share`` measures: the *share* eta [-] and *start*, the critical states of
+    the break sequence it ran, as the corrected lattice has them (``crack_growth`` rows: every load
+    and displacement times sqrt(eta), every release rate times eta): the lattice's quasi-static
+    limit from its first break to *skip* + *cells* cells past its first primary break, at no
+    extra cost (``report.start_against_static``). *start* is empty when only the share is known."""
+    share: float
+    start: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 6)))
+
+
 def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     """Share eta of G_c that every interface bond is given so that the lattice's critical states
-    meet Griffith's balance by the lattice's own compliance, G = P^2/2 dC/dA = G_c.
+    meet Griffith's balance by the lattice's own compliance, G = P^2/2 dC/dA = G_c, as a
+    ``TipShare`` (with the critical states it was measured on).
 
     The quasi-static break sequence (``break_sequence``, eta = 1) runs under the test's own loading
     while the crack advances *skip* + *cells* cells (a cell: the primary bonds in a length d along
@@ -188,23 +206,24 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     first cell's breaks is below its value after: doc/results.md, "The tip-energy rule"). G_c is the criterion's at the
     mode ratio G_II / G of those primary bonds' release rates (``lefm.critical_energy``). Every
     index is of degree 1 in the release rates, so eta G_c on every bond scales G by eta:
-    eta = G_c / G. A spacing that does not resolve the tip lets a brittle bond release more than
-    it held (the lattice's snap): eta < 1, tending to 1 as the lattice is refined. Raises
-    ValueError if the crack does not advance that far."""
+    eta = G_c / G, and the same sequence, in the same order, is the corrected lattice's with every
+    critical load and displacement times sqrt(eta) (``TipShare.start``). A spacing that does not
+    resolve the tip lets a brittle bond release more than it held (the lattice's snap): eta < 1,
+    tending to 1 as the lattice is refined. Raises ValueError if the crack does not advance that
+    far."""
     _, arr = statics.interface_bonds()
     primary = arr["primary"]
     area = crack_area_per_primary(test, arr)
     per_cell = test.d * test.p.width / area  # primary bonds in a length d of the interface
     first, last = int(round(skip * per_cell)), int(round((skip + cells) * per_cell))
-    load, compliance, GI, GII = [], [], 0.0, 0.0
+    load, compliance, GI, GII, rows = [], [], 0.0, 0.0, []
     for b in break_sequence(test):
-        j = b["bond"]
-        if primary[j]:
+        rows.append(_critical_state(test, arr, b))
+        if primary[b["bond"]]:
             load.append(b["load"])
             compliance.append(b["scale"] * 1e-3 / b["load"])
             if len(load) > first:
-                s2 = b["scale"] ** 2
-                GI, GII = GI + b["response"]["GI"][j] * s2, GII + b["response"]["GII"][j] * s2
+                GI, GII = GI + rows[-1][4], GII + rows[-1][5]
             if len(load) > last:
                 break
     if len(load) <= last:
@@ -212,7 +231,8 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
                          f"breaks, before the {last + 1} the tip energy share is measured over")
     inv = 1 / np.array(load[first:]) ** 2
     G = (compliance[-1] - compliance[first]) / (2 * area * np.sum(0.5 * (inv[1:] + inv[:-1])))
-    return lefm.critical_energy(test.criterion(), GII / (GI + GII)) / G
+    eta = lefm.critical_energy(test.criterion(), GII / (GI + GII)) / G
+    return TipShare(eta, np.array(rows) * [math.sqrt(eta), math.sqrt(eta), 1, 1, eta, eta])
 
 
 def crack_area_per_primary(test, arr):

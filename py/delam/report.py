@@ -169,6 +169,33 @@ def run_against_static_line(test, s):
             f"{100 * s['crack_start_error']:+.1f}% of the limit's displacement")
 
 
+def tip_start(test):
+    """The critical states of the lattice's quasi-static limit that the tip-energy share was
+    measured on (``quasistatic.TipShare.start``: ``crack_growth`` rows from its first break to a
+    few cells past its first primary break); no rows where the share was not measured."""
+    tip = getattr(test, "tip", None)
+    return np.asarray(tip.start if tip is not None else np.zeros((0, 6)), float)
+
+
+def start_against_static(test, disp, load, period=math.nan):
+    """A run's peak against its lattice's quasi-static limit at no extra cost: ``against_static``
+    of the curve (*disp* [mm], *load* [N], ring-averaged over *period* samples as ``summary``
+    takes it) with the limit's first critical states, those the tip-energy share was measured on
+    (``tip_start``), stiffened as the test's beam (``limit_stiffening``). The limit's peak must lie
+    inside those states (it falls after it) and the run's peak before their last displacement;
+    nan otherwise, and without the tip-energy correction."""
+    rows = tip_start(test)
+    if len(rows) < 2:
+        return math.nan
+    s_disp, s_load = quasistatic.displacement_control(rows)
+    k = int(np.argmax(load))
+    if int(np.argmax(s_load)) == len(s_load) - 1 or disp[k] > s_disp[-1]:
+        return math.nan
+    inside = disp <= s_disp[-1]
+    g = limit_stiffening(test, disp[inside])
+    return against_static(rows, disp[inside], load[inside], period, g)["static_peak_error"]
+
+
 def against_cbt(test, disp, load, period=math.nan):
     """``against_theory`` with the CBT of *test*: the curve's peak and propagation branch (the peak
     against CBT's averaged alike where the load was averaged over a ring's *period* [samples])."""
@@ -193,7 +220,9 @@ def summary(test, table, wall, steps):
     """Peak (of the ring-averaged load, ``averaged``), initial stiffness and propagation-branch RMS
     against CBT, the kinetic ratio, *wall* time [s], *steps* and the model's size, as a dict, with
     the ring's period (``ring_period``, in samples and ``ring_seconds`` [s]) and the peak of the
-    running median alone (``peak_unaveraged`` [N]): what the ring adds to it."""
+    running median alone (``peak_unaveraged`` [N]): what the ring adds to it, and the peak against
+    the lattice's quasi-static limit where the tip share's break sequence holds the limit's peak
+    (``start_static_peak_error``, ``start_against_static``; nan elsewhere)."""
     period = ring_period(table)
     disp, load = table[:, 0], averaged(table[:, 1], period)
     s = against_cbt(test, disp, load, period)
@@ -201,6 +230,7 @@ def summary(test, table, wall, steps):
     early = (disp > 0.05 * d_peak) & (disp < 0.5 * d_peak)
     stiff = np.polyfit(disp[early], load[early], 1)[0] if np.count_nonzero(early) > 2 else math.nan
     return dict(s, stiffness=stiff, stiffness_error=stiff / (test.theory["CBT"].initial_stiffness / 1e3) - 1,
+                start_static_peak_error=start_against_static(test, disp, load, period),
                 kinetic_ratio=kinetic_ratio(test, table), wall=wall, steps=steps,
                 particles=test.lam.n_particles, bonds=test.lam.n_bonds, name=test.name,
                 tolerance=getattr(test.p, "tolerance", None), tip_share=getattr(test, "eta", 1.0),
@@ -222,7 +252,7 @@ def summary_line(s):
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
             f"propagation RMS {rms}, wall {s['wall']:.0f} s, {s['steps']} steps, "
             f"{s['particles']} particles, {s['bonds']} bonds" + ring_text(s) + tip_text(s.get("tip_share", 1.0))
-            + control_text(s) + quasi_static_text(s))
+            + start_text(s) + control_text(s) + quasi_static_text(s))
 
 
 def ring_text(s):
@@ -238,6 +268,21 @@ def tip_text(eta):
     """The tip-energy correction's part of a summary line: the share eta of G_c the interface
     bonds were given (``quasistatic.tip_energy_share``); empty without the correction."""
     return f", interface energies x {eta:.4f} (tip correction)" if eta != 1.0 else ""
+
+
+def start_text(s):
+    """The peak against the limit's first critical states (``start_against_static``) for the summary
+    line, with a warning beyond the run's tolerance; empty where it was not measured."""
+    error = s.get("start_static_peak_error", math.nan)
+    if not math.isfinite(error):
+        return ""
+    text = f"; peak {100 * error:+.1f}% over the quasi-static limit's, from the tip share's break sequence"
+    tol = s.get("tolerance")
+    if tol is not None and abs(error) > tol:
+        text += (f"\nWARNING: the peak strays {100 * error:+.1f}% from the lattice's quasi-static peak, beyond its "
+                 f"tolerance {100 * tol:.0f}%: " + ("lower the tolerance" if s.get("controlled") else
+                                                      "open it more slowly (rate)") + " for a quasi-static peak")
+    return text
 
 
 def control_text(s):

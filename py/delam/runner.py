@@ -365,11 +365,21 @@ class Checkpoint:
         O.save(scene + ".tmp.bin.gz")
         with open(state + ".tmp", "w") as f:
             json.dump(dict(iter=O.iter, rows=self.recorder.rows, test=self.test.checkpoint_state(),
-                           tip_share=getattr(self.test, "eta", 1.0),
+                           tip_share=getattr(self.test, "eta", 1.0), tip_start=report.tip_start(self.test).tolist(),
                            params=asdict(self.test.p), check=self.check.state() if self.check else None,
                            controller=self.controller.state() if self.controller else None), f)
         os.replace(scene + ".tmp.bin.gz", scene)
         os.replace(state + ".tmp", state)
+
+    @staticmethod
+    def saved_tip_share(prefix):
+        """The ``quasistatic.TipShare`` of PREFIX's checkpoint, None if there is none."""
+        from delam import quasistatic
+        saved = Checkpoint.saved(prefix)
+        if "tip_share" not in saved:
+            return None
+        start = np.array(saved.get("tip_start", []), float).reshape(-1, 6)
+        return quasistatic.TipShare(float(saved["tip_share"]), start)
 
     @staticmethod
     def saved(prefix):
@@ -443,7 +453,7 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
     its checkpoint."""
     t0 = time.time()
     # resuming: the scene file holds the bonds' energies, the tip share need not be measured again
-    test = test_class(p, Checkpoint.saved(prefix).get("tip_share") if resume else None)
+    test = test_class(p, Checkpoint.saved_tip_share(prefix) if resume else None)
     rec, check, controller, ckpt = attach(test, prefix, quiet, checkpoint)
     if resume:
         ckpt.load()
