@@ -177,6 +177,10 @@ def first_break_load(test):
 
 #: Cells (particle diameters along x) of crack growth the tip-energy share leaves out, then measures over.
 TIP_SKIP, TIP_CELLS = 1, 2
+#: The break sequence of the tip-energy share goes on, where its cells end sooner, to this factor on
+#: the displacement of its first primary break, so that its critical states (``TipShare.start``) hold
+#: the peak of a run whose crack starts late by a few per cent (an ELS's: 2.7%, doc/results.md).
+START_REACH = 1.05
 
 
 @dataclasses.dataclass(frozen=True)
@@ -184,8 +188,9 @@ class TipShare:
     """What ``tip_energy_share`` measures: the *share* eta [-] and *start*, the critical states of
     the break sequence it ran, as the corrected lattice has them (``crack_growth`` rows: every load
     and displacement times sqrt(eta), every release rate times eta): the lattice's quasi-static
-    limit from its first break to *skip* + *cells* cells past its first primary break, at no
-    extra cost (``report.start_against_static``). *start* is empty when only the share is known."""
+    limit from its first break to *skip* + *cells* cells past its first primary break (and at least
+    to ``START_REACH`` times its displacement), at little extra cost
+    (``report.start_against_static``). *start* is empty when only the share is known."""
     share: float
     start: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 6)))
 
@@ -197,7 +202,8 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
 
     The quasi-static break sequence (``break_sequence``, eta = 1) runs under the test's own loading
     while the crack advances *skip* + *cells* cells (a cell: the primary bonds in a length d along
-    x) from its first primary break. Each primary break k is a critical state: load P_k,
+    x) from its first primary break, and on to ``START_REACH`` times that break's displacement
+    (for ``TipShare.start`` only). Each primary break k is a critical state: load P_k,
     compliance C_k = delta_k / P_k, and the crack area grows by one primary bond's share of the
     interface, dA (``crack_area_per_primary``). With G the same at the critical states of the last
     *cells* cells, dC/dA = 2 G / P^2 integrates (trapezoids) to C_m - C_s = 2 G dA sum (1/P_k^2 +
@@ -216,16 +222,18 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     area = crack_area_per_primary(test, arr)
     per_cell = test.d * test.p.width / area  # primary bonds in a length d of the interface
     first, last = int(round(skip * per_cell)), int(round((skip + cells) * per_cell))
-    load, compliance, GI, GII, rows = [], [], 0.0, 0.0, []
+    load, compliance, GI, GII, rows, reach = [], [], 0.0, 0.0, [], math.inf
     for b in break_sequence(test):
         rows.append(_critical_state(test, arr, b))
-        if primary[b["bond"]]:
+        if primary[b["bond"]] and len(load) <= last:
             load.append(b["load"])
             compliance.append(b["scale"] * 1e-3 / b["load"])
+            if len(load) == 1:
+                reach = START_REACH * b["scale"]
             if len(load) > first:
                 GI, GII = GI + rows[-1][4], GII + rows[-1][5]
-            if len(load) > last:
-                break
+        if len(load) > last and max(r[0] for r in rows) >= reach:
+            break
     if len(load) <= last:
         raise ValueError(f"{test.name}: the crack of the quasi-static lattice stops after {len(load)} primary "
                          f"breaks, before the {last + 1} the tip energy share is measured over")
