@@ -470,12 +470,16 @@ def run(test, prefix, interval=None, quiet=False):
     report.plot(test, table, prefix + ".png")
     ids = record["ids"]
     period = report.ring_period(table)
-    s = dict(report.against_cbt(test, table[:, 0], report.averaged(table[:, 1], period), period), wall=wall, steps=O.iter,
+    load = report.averaged(table[:, 1], period)
+    s = dict(report.against_cbt(test, table[:, 0], load, period), wall=wall, steps=O.iter,
+             start_static_peak_error=report.start_against_static(test, table[:, 0], load, period),
              processes=size, particles=test.lam.n_particles, bonds=test.lam.n_bonds, breaks=int(len(ids)),
              crossing_bonds=crossing, crossing_breaks=int(np.count_nonzero(sub[ids[:, 0]] != sub[ids[:, 1]])),
              bonds_held=held)
     runner.write_summary(s, prefix + "-summary.json")
     if not quiet:
         print(f"{test.name} under MPI ({size} processes): peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
-              f"(CBT {100 * s['peak_load_error']:+.1f}%), {s['breaks']} breaks, {s['steps']} steps, wall {wall:.0f} s")
+              f"(CBT {100 * s['peak_load_error']:+.1f}%), {s['breaks']} breaks, {s['steps']} steps, wall {wall:.0f} s"
+              + report.start_text(dict(s, tolerance=getattr(test.p, "tolerance", None),
+                                       controlled=getattr(test.p, "control", False))))
     return table, s

@@ -279,9 +279,8 @@ def start_text(s):
     text = f"; peak {100 * error:+.1f}% over the quasi-static limit's, from the tip share's break sequence"
     tol = s.get("tolerance")
     if tol is not None and abs(error) > tol:
-        text += (f"\nWARNING: the peak strays {100 * error:+.1f}% from the lattice's quasi-static peak, beyond its "
-                 f"tolerance {100 * tol:.0f}%: " + ("lower the tolerance" if s.get("controlled") else
-                                                      "open it more slowly (rate)") + " for a quasi-static peak")
+        text += (f"\nWARNING: the peak strays {_beyond(error, tol)} from the lattice's quasi-static peak, beyond its "
+                 f"tolerance {100 * tol:.0f}%: " + _advice(s) + " for a quasi-static peak")
     return text
 
 
@@ -308,11 +307,21 @@ def quasi_static_text(s):
             + (f", {s['quasi_static_singular']} left out (singular statics)" if s.get("quasi_static_singular") else ""))
     worst, tol = s["quasi_static_max"], s.get("tolerance")
     if tol is not None and abs(worst) > tol:
-        digits = 2 if round(100 * abs(worst), 1) <= round(100 * tol, 1) else 1  # "+2.0%" would look within 2%
-        text += (f"\nWARNING: the run strays {100 * worst:+.{digits}f}% from quasi-static, beyond its tolerance "
-                 f"{100 * tol:.0f}%: " + ("lower the tolerance" if s.get("controlled") else "open it more slowly (rate)")
-                 + " for a quasi-static result")
+        text += (f"\nWARNING: the run strays {_beyond(worst, tol)} from quasi-static, beyond its tolerance "
+                 f"{100 * tol:.0f}%: " + _advice(s) + " for a quasi-static result")
     return text
+
+
+def _beyond(value, tol):
+    """*value* [-] in percent with its sign, with the digits that show it beyond *tol* [-] ("+2.0%"
+    would look within 2%)."""
+    digits = 2 if round(100 * abs(value), 1) <= round(100 * tol, 1) else 1
+    return f"{100 * value:+.{digits}f}%"
+
+
+def _advice(s):
+    """What a run of summary *s* that missed its tolerance should change."""
+    return "lower the tolerance" if s.get("controlled") else "open it more slowly (rate)"
 
 
 def _pyplot():
