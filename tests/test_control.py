@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from delam import control, dcb, els, mmb, quasistatic, runner
+from delam import control, dcb, els, mmb, quasistatic, report, runner
 
 SMALL = dict(layers=2, model_width=1.08e-3, length=0.03, a0=0.01, damping=0.2, target=1.5e-3, interval=100,
              control=True)
@@ -113,7 +113,9 @@ def test_every_test_is_controlled_toward_its_tolerance(tmp_path, name):
     quasi-static limit (sequential linear statics, a fresh scene). In mode II the softening bonds
     ahead of the tip break long before the front's primary bonds, and their first break (not the
     primary bonds' index) is what slows the run down in time; the primary bonds the law functor
-    computes (where the crack faces may touch) report their index too."""
+    computes (where the crack faces may touch) report their index too. The summary's peak against
+    the limit's start (``report.start_against_static``: the tip share's break sequence, no statics
+    of its own) is the peak against that whole limit (``report.run_against_static``)."""
     make, cls, kw = OTHERS[name]
     assert make().control and make().slow_from is None  # the preset
     p = make(interval=100, tolerance=0.04, **kw)
@@ -122,6 +124,10 @@ def test_every_test_is_controlled_toward_its_tolerance(tmp_path, name):
     static = quasistatic.crack_growth(cls(test.p), breaks=400, until=p.target)
     peak = quasistatic.displacement_control(static)[1].max()
     assert s["peak_load"] == pytest.approx(peak, rel=0.05)
+    # the summary's reading against the limit's start (the tip share's break sequence) is the one
+    # against that whole limit
+    whole = report.run_against_static(test, static, table)["static_peak_error"]
+    assert s["start_static_peak_error"] == pytest.approx(whole, abs=1e-4)
     first = int(np.argmax(rows[:, 8] > 0))
     assert 0 < first and rows[first, 7] == 0  # near failure before the first primary bond broke
     assert rows[:first, 2].max() > 2 * rows[-1, 2]  # fast while nothing was near failure, slow after
