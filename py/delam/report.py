@@ -332,8 +332,9 @@ def _pyplot():
 
 
 def plot(test, table, path):
-    """Write the load-displacement and crack-length plots of a run with the LEFM curves to *path*
-    (PNG); returns *path*."""
+    """Write the load-displacement and crack-length plots of a run with the LEFM curves and, where
+    the tip share was measured, the lattice's quasi-static limit as far as its break sequence went
+    (``tip_start``), to *path* (PNG); returns *path*."""
     plt = _pyplot()
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     ax1.plot(table[:, 0], table[:, 1], "C3-", lw=0.5, alpha=0.4)
@@ -344,6 +345,11 @@ def plot(test, table, path):
         dd, pp, _ = lefm.branch(test.theory[name], test.crack_limit)
         keep = dd <= 1.05 * dmax
         ax1.plot(dd[keep] * 1e3, pp[keep], style, label=f"LEFM {name}")
+    start = tip_start(test)
+    if len(start) > 1:  # the lattice's own quasi-static limit, as far as the tip share's break sequence went
+        s_disp, s_load = quasistatic.displacement_control(start)
+        ax1.plot(np.r_[0, s_disp], np.r_[0, s_load * limit_stiffening(test, s_disp)], "C0-", lw=1.0,
+                 label="quasi-static limit of the lattice (its start)")
     ax1.set_xlabel(f"{test.displacement_name} (mm)")
     ax1.set_ylabel(f"load (N), width {test.p.width * 1e3:g} mm")
     ax1.set_title(f"{test.name}: load against load-point displacement")
