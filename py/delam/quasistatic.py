@@ -222,9 +222,10 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     area = crack_area_per_primary(test, arr)
     per_cell = test.d * test.p.width / area  # primary bonds in a length d of the interface
     first, last = int(round(skip * per_cell)), int(round((skip + cells) * per_cell))
-    load, compliance, GI, GII, rows, reach = [], [], 0.0, 0.0, [], math.inf
+    load, compliance, GI, GII, rows, reach, furthest = [], [], 0.0, 0.0, [], math.inf, 0.0
     for b in break_sequence(test):
         rows.append(_critical_state(test, arr, b))
+        furthest = max(furthest, b["scale"])
         if primary[b["bond"]] and len(load) <= last:
             load.append(b["load"])
             compliance.append(b["scale"] * 1e-3 / b["load"])
@@ -232,7 +233,7 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
                 reach = START_REACH * b["scale"]
             if len(load) > first:
                 GI, GII = GI + rows[-1][4], GII + rows[-1][5]
-        if len(load) > last and max(r[0] for r in rows) >= reach:
+        if len(load) > last and furthest >= reach:
             break
     if len(load) <= last:
         raise ValueError(f"{test.name}: the crack of the quasi-static lattice stops after {len(load)} primary "
