@@ -243,6 +243,11 @@ def _reduction(held, mechanism, n_dof):
                       shape=(n_dof, n + 1)).tocsr()
 
 
+#: Memory the dense columns Z of ``UpdatedSolver`` may take [bytes]: a few hundred DOFs of a
+#: 100,000-DOF lattice, so that a break sequence refactorises every few dozen breaks.
+Z_BYTES = 1e9
+
+
 class UpdatedSolver:
     """``solve`` for a sequence of stiffness matrices that differ from a first one, K0, in a few DOFs
     (the quasi-static break sequence: bonds removed, crack-face springs added), with the same
@@ -259,13 +264,15 @@ class UpdatedSolver:
     *rtol*, at most *refinements* times (a direct solve's is near the machine's epsilon; the norm
     of x is not in it, so a near-mechanism's mode in x cannot hide it). K becomes the new K0 (a
     direct solve, refactorised) when that fails (a K near a mechanism), when S grows past
-    *max_rank* DOFs or the dense Z past about 200 MB. The result is that of a direct solve to
-    rounding."""
+    *max_rank* DOFs or the dense Z past ``Z_BYTES``. The columns of Z are kept in one array in the
+    order their DOFs first changed, and S is taken in that order (a DOF whose change has gone, its
+    rows of D zero, stays in it), so that the identity reads Z as a view, without copying it. The
+    result is that of a direct solve to rounding."""
 
     def __init__(self, held, mechanism=None, max_rank=600, rtol=1e-12, refinements=8):
         self.held, self.mechanism, self.rtol, self.refinements = np.asarray(held, bool), mechanism, rtol, refinements
         self.t = _reduction(self.held, mechanism, len(self.held))
-        self.max_rank = max(12, min(max_rank, int(25e6 / max(self.t.shape[1], 1))))
+        self.max_rank = max(12, min(max_rank, int(Z_BYTES / 8 / max(self.t.shape[1], 1))))
         self.k0 = None
         self.scaled = False
         self.factorisations = 0  # how many times a K0 was factorised [-]
@@ -281,7 +288,9 @@ class UpdatedSolver:
             a = (diags(scale) @ a @ diags(scale)).tocsc()
             self.scaled = True
         self.lu = splu(a)
-        self.z = {}  # DOF -> its column of Z
+        self.z = np.empty((a.shape[0], 0))  # the columns of Z, in the order of zdofs (capacity grows)
+        self.zdofs = []  # the DOFs of the columns of Z, in the order they first changed
+        self.zcolumn = {}  # DOF -> its column in z
         self.factorisations += 1
 
     def solve(self, k, u, f=None):
@@ -310,11 +319,21 @@ class UpdatedSolver:
         s = s[np.diff(self.t.indptr)[s] > 0]  # held DOFs outside the mechanism do not enter A
         if len(s) > self.max_rank:
             return None
+        new = [d for d in s if d not in self.zcolumn]
+        if len(new) + len(self.zdofs) > self.max_rank:
+            return None
+        if new:
+            m = len(self.zdofs)
+            if m + len(new) > self.z.shape[1]:  # room for the next ones too: a copy now and then, not per state
+                grown = np.empty((self.z.shape[0], min(self.max_rank, 2 * (m + len(new)))))
+                grown[:, :m] = self.z[:, :m]
+                self.z = grown
+            self.z[:, m:m + len(new)] = self.lu.solve(self.t[new].T.toarray())
+            self.zcolumn.update((d, m + i) for i, d in enumerate(new))
+            self.zdofs += new
+        s = np.array(self.zdofs, int)
         if len(s):
-            new = [d for d in s if d not in self.z]
-            if new:
-                self.z.update(zip(new, self.lu.solve(self.t[new].T.toarray()).T))
-            z = np.column_stack([self.z[d] for d in s])
+            z = self.z[:, :len(s)]
             qt = self.t[s]
             d = delta[s][:, s].toarray()
             capacitance = lu_factor(np.eye(len(s)) + d @ (qt @ z), check_finite=False)
