@@ -372,7 +372,7 @@ def test_a_tolerance_that_cannot_work_is_refused(value):
 
 @pytest.mark.parametrize("worst,shown", [(0.0204, "+2.04%"), (-0.035, "-3.5%"), (0.02, None)])
 def test_the_warning_shows_a_distance_beyond_the_tolerance_as_beyond_it(worst, shown):
-    """The summary's warnings (``report.quasi_static_text`` for the checks, ``report.start_text``
+    """The summary's warnings (``report.quasi_static_text`` for the checks, ``report.start_warning``
     for the peak against the limit's start) come only beyond the tolerance (2% here), and a
     distance just beyond it is not printed as the tolerance itself ("+2.0%")."""
     s = dict(quasi_static_checks=3, quasi_static_peak=worst, quasi_static_rms=0.01, quasi_static_max=worst,
@@ -382,9 +382,10 @@ def test_the_warning_shows_a_distance_beyond_the_tolerance_as_beyond_it(worst, s
         assert "WARNING" not in text
     else:
         assert f"WARNING: the run strays {shown} from quasi-static" in text
-    # the peak against the limit's start (report.start_text) alike
-    text = report.start_text(dict(start_static_peak_error=worst, tolerance=0.02, controlled=True))
-    assert text.startswith(f"; peak {100 * worst:+.1f}% over the quasi-static limit's")
+    # the peak against the limit's start (report.start_text, its warning start_warning) alike
+    start = dict(start_static_peak_error=worst, tolerance=0.02, controlled=True)
+    assert report.start_text(start) == f"; peak {100 * worst:+.1f}% over the quasi-static limit's, from the tip share's break sequence"
+    text = report.start_warning(start)
     assert ("WARNING" in text) == (shown is not None)
     if shown is not None:
         assert f"WARNING: the peak strays {shown} from the lattice's quasi-static peak" in text

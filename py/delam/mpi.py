@@ -480,6 +480,6 @@ def run(test, prefix, interval=None, quiet=False):
     if not quiet:
         print(f"{test.name} under MPI ({size} processes): peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
               f"(CBT {100 * s['peak_load_error']:+.1f}%), {s['breaks']} breaks, {s['steps']} steps, wall {wall:.0f} s"
-              + report.start_text(dict(s, tolerance=getattr(test.p, "tolerance", None),
-                                       controlled=getattr(test.p, "control", False))))
+              + report.start_text(s) + report.start_warning(dict(s, tolerance=getattr(test.p, "tolerance", None),
+                                                                 controlled=getattr(test.p, "control", False))))
     return table, s

@@ -252,7 +252,7 @@ def summary_line(s):
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
             f"propagation RMS {rms}, wall {s['wall']:.0f} s, {s['steps']} steps, "
             f"{s['particles']} particles, {s['bonds']} bonds" + ring_text(s) + tip_text(s.get("tip_share", 1.0))
-            + start_text(s) + control_text(s) + quasi_static_text(s))
+            + start_text(s) + control_text(s) + quasi_static_text(s) + start_warning(s))
 
 
 def ring_text(s):
@@ -272,16 +272,21 @@ def tip_text(eta):
 
 def start_text(s):
     """The peak against the limit's first critical states (``start_against_static``) for the summary
-    line, with a warning beyond the run's tolerance; empty where it was not measured."""
+    line; empty where it was not measured (``start_warning`` warns)."""
     error = s.get("start_static_peak_error", math.nan)
     if not math.isfinite(error):
         return ""
-    text = f"; peak {100 * error:+.1f}% over the quasi-static limit's, from the tip share's break sequence"
-    tol = s.get("tolerance")
-    if tol is not None and abs(error) > tol:
-        text += (f"\nWARNING: the peak strays {_beyond(error, tol)} from the lattice's quasi-static peak, beyond its "
-                 f"tolerance {100 * tol:.0f}%: " + _advice(s) + " for a quasi-static peak")
-    return text
+    return f"; peak {100 * error:+.1f}% over the quasi-static limit's, from the tip share's break sequence"
+
+
+def start_warning(s):
+    """A warning line (after the summary line) where ``start_text``'s reading is beyond the run's
+    tolerance; empty otherwise."""
+    error, tol = s.get("start_static_peak_error", math.nan), s.get("tolerance")
+    if tol is None or not abs(error) > tol:
+        return ""
+    return (f"\nWARNING: the peak strays {_beyond(error, tol)} from the lattice's quasi-static peak, beyond its "
+            f"tolerance {100 * tol:.0f}%: " + _advice(s) + " for a quasi-static peak")
 
 
 def control_text(s):
