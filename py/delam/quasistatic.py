@@ -179,7 +179,7 @@ def first_break_load(test):
 TIP_SKIP, TIP_CELLS = 1, 2
 #: The break sequence of the tip-energy share goes on, where its cells end sooner, to this factor on
 #: the displacement of its first primary break, so that its critical states (``TipShare.start``) hold
-#: the peak of a run whose crack starts late by a few per cent (an ELS's: 2.7%, doc/results.md).
+#: the peak of a run whose crack starts late by a few per cent (an ELS's, doc/results.md).
 START_REACH = 1.05
 
 

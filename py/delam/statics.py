@@ -317,10 +317,8 @@ class UpdatedSolver:
         delta.eliminate_zeros()
         s = np.flatnonzero(np.diff(delta.indptr))
         s = s[np.diff(self.t.indptr)[s] > 0]  # held DOFs outside the mechanism do not enter A
-        if len(s) > self.max_rank:
-            return None
         new = [d for d in s if d not in self.zcolumn]
-        if len(new) + len(self.zdofs) > self.max_rank:
+        if len(new) + len(self.zdofs) > self.max_rank:  # S is zdofs and new
             return None
         if new:
             m = len(self.zdofs)
