@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from delam import control, dcb, els, mmb, quasistatic, report, runner
+from delam import control, dcb, els, enf, mmb, quasistatic, report, runner
+from yade import O
 
 SMALL = dict(layers=2, model_width=1.08e-3, length=0.03, a0=0.01, damping=0.2, target=1.5e-3, interval=100,
              control=True)
@@ -58,7 +59,7 @@ def test_controller_is_stable_on_hard_cases(tmp_path, case):
     """A stiff interface (12,000 GPa/m), a very short specimen and an undamped run: the speed
     turns between rising and falling (after more than 10%) only where it measured something new:
     at most once per update of the frequency (every 3 primary breaks) and per quasi-static check
-    it learnt from, and twice more; the run reaches its target with primary bonds broken; and
+    it learnt from, twice for the hold at the crack's start, and twice more; the run reaches its target with primary bonds broken; and
     before the interface nears failure, once the load line has moved a particle diameter's 1/20, the
     measured r = sqrt(K/U) keeps the dynamic deflection r delta within 10% of the displacement at
     which the front would fail, and where damped r stays within twice the controller's epsilon
@@ -66,7 +67,7 @@ def test_controller_is_stable_on_hard_cases(tmp_path, case):
     test, table, s, rows = _run(tmp_path, "h", tolerance=0.05, **case)
     assert table[-1, 0] >= 1.5 - 1e-6 and test.broken_counts()[0] > 0
     updates = np.count_nonzero(np.diff(rows[:, 6]) != 0)  # new measurements of the frequency
-    assert len(control.swings(rows[:, 2])) <= updates + s["calibrations"] + 2
+    assert len(control.swings(rows[:, 2])) <= updates + s["calibrations"] + 2 + 2
     before = rows[:, 8] == 0  # until the interface first nears failure
     free = before & (rows[:, 1] > 0.05 * test.d * 1e3)
     # the dynamic deflection r delta within 10% of the displacement delta / sqrt(F) at which the
@@ -91,14 +92,15 @@ def test_controller_rejects_bad_settings():
 
 
 #: Short specimens of the other tests on their ``fast`` presets, 2 layers per arm in 2-row slices,
-#: each run to just past its peak. (The ENF is not among them: its short specimen misses the
-#: preset's tolerance at its peak, and meets it only at a far smaller one, minutes of run;
-#: doc/results.md, "The other tests under the controller".)
+#: each run to just past its peak; the ENF's crack faces frictionless, as its statics have them.
 OTHERS = {
     "ELS": (lambda **kw: els.params("ELS", "fast", **kw), els.ELS,
             dict(length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022, target=2.6e-3)),
     "FRMM": (lambda **kw: els.params("FRMM", "fast", **kw), els.FRMM,
              dict(length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.018, target=2.1e-3)),
+    "ENF": (lambda **kw: enf.params("fast", **kw), enf.ENF,
+            dict(half_span=0.04, overhang=0.002, a0=0.03, layers=2, model_width=2 * 0.7625e-3, friction=0.0,
+                 target=2.3e-3)),
     "MMB": (lambda **kw: mmb.params("fast", **kw), mmb.MMB,
             dict(half_span=0.04, overhang=0.002, a0=0.025, layers=2, model_width=2 * 0.78e-3, ratio=0.5,
                  target=3.9e-3)),
@@ -108,8 +110,8 @@ OTHERS = {
 @pytest.mark.slow
 @pytest.mark.parametrize("name", OTHERS)
 def test_every_test_is_controlled_toward_its_tolerance(tmp_path, name):
-    """The ELS, FRMM and MMB presets run under the same controller as the DCB, with no schedule of
-    their own; toward 4%, each short specimen's peak load is within 5% of its lattice's
+    """The ELS, FRMM, ENF and MMB presets run under the same controller as the DCB, with no schedule
+    of their own; toward 4%, each short specimen's peak load is within 5% of its lattice's
     quasi-static limit (sequential linear statics, a fresh scene). In mode II the softening bonds
     ahead of the tip break long before the front's primary bonds, and their first break (not the
     primary bonds' index) is what slows the run down in time; the primary bonds the law functor
@@ -131,3 +133,46 @@ def test_every_test_is_controlled_toward_its_tolerance(tmp_path, name):
     first = int(np.argmax(rows[:, 8] > 0))
     assert 0 < first and rows[first, 7] == 0  # near failure before the first primary bond broke
     assert rows[:first, 2].max() > 2 * rows[-1, 2]  # fast while nothing was near failure, slow after
+    _assert_held_at_the_crack_start(test, rows)
+
+
+def _assert_held_at_the_crack_start(test, rows):
+    """The controller's rows (``LoadingController.COLUMNS``) show the hold at the crack's start:
+    from the first control step that sees a primary bond broken, the speed is the floor (a tenth of
+    the start rate) until no primary bond has broken for a period of the loading mode (2 pi /
+    omega), and then rises."""
+    held = np.flatnonzero(rows[:, 9] > 0)
+    assert len(held) and held[0] == np.argmax(rows[:, 7] > 0)  # from the crack's start
+    assert np.all(np.diff(held) == 1)  # once, without a break
+    floor = 0.1 * test.p.rate
+    assert rows[held, 2] == pytest.approx(floor)
+    end = held[-1] + 1
+    assert end < len(rows)  # it ended before the run did
+    last = held[0] + int(np.argmax(rows[held, 7] == rows[held[-1], 7]))  # the hold's last primary break
+    period = 2 * math.pi / rows[end, 6] / O.dt  # steps, as the step that ended it had it
+    quiet, whole = rows[end, 0] - rows[last, 0], rows[end, 0] - rows[held[0], 0]
+    assert quiet >= period - 1 or whole >= control.HOLD_PERIODS * period - 1
+    assert quiet <= period + 200 or whole <= control.HOLD_PERIODS * period + 200  # (control steps 100 apart)
+    assert rows[end:, 2].max() > 2 * floor  # the speed rose again
+
+
+@pytest.mark.slow
+def test_the_hold_at_the_crack_start_takes_the_crack_run_out_of_the_peak(tmp_path):
+    """The short ELS toward 5% (its ``fast`` preset), with and without the hold at the crack's
+    start: in mode II its crack starts unstably, and while it runs the moving load line adds to
+    the peak what the arm cannot yet shed. Held, the peak's excess over the lattice's quasi-static
+    limit (the summary's reading against the limit's start) is within the tolerance and below
+    the one without the hold; the hold is in the rows where the crack started."""
+    make, cls, kw = OTHERS["ELS"]
+    out = {}
+    for hold in (True, False):
+        p = make(interval=100, hold=hold, **kw)
+        test, table, s = runner.run_test(p, cls, prefix=str(tmp_path / f"h{hold}"), quiet=True, checkpoint=0)
+        out[hold] = s
+        rows = np.loadtxt(tmp_path / f"h{hold}-control.csv", delimiter=",", skiprows=1, ndmin=2)
+        if hold:
+            _assert_held_at_the_crack_start(test, rows)
+        else:
+            assert not np.any(rows[:, 9]) and math.isnan(s["hold_steps"])
+    assert abs(out[True]["start_static_peak_error"]) < 0.05
+    assert out[True]["start_static_peak_error"] < out[False]["start_static_peak_error"]

@@ -36,7 +36,15 @@ proportion to it.
   ``free`` of delta_near);
 - the speed moves toward its aim smoothly, with the time constant half a period of the loading
   mode (pi / omega), from the start rate (``DCBParams.rate``) on, so that a change of speed does
-  not itself excite the specimen.
+  not itself excite the specimen;
+- at the crack's start, the first primary bond's break, the load line is held (*hold*): its speed
+  drops at once to the floor below and stays there until no primary bond has broken for one period
+  of the loading mode (2 pi / omega; at most ``HOLD_PERIODS`` periods in all), then rises back
+  smoothly. In the quasi-static limit a crack that starts runs at a fixed displacement until it
+  arrests; a run's crack needs time to run, during which a moving load line keeps loading the arm
+  that has not yet unloaded (the load's excess then is about the line's advance over the arm's
+  response time, whatever the tolerance). A check made over steps of the hold does not calibrate:
+  its distance is the crack's relaxation, not the cost of a speed.
 
 After the front has neared failure the speed never falls below a tenth of the start rate (an
 undamped run still progresses); it never exceeds ``v_max``, a speed at which the load line moves 1/1000 of a
@@ -61,6 +69,9 @@ NEAR = 0.3
 #: the tolerance's epsilon takes about a period of the loading mode, within the 0.83 delta / v
 #: (some eight periods) from NEAR to failure.
 FREE = 0.1
+#: The longest hold at the crack's start, in periods of the loading mode: a crack that goes on
+#: breaking at the floor's speed grows stably, and the controller's aim takes over.
+HOLD_PERIODS = 10
 
 
 class LoadingController:
@@ -69,15 +80,16 @@ class LoadingController:
     provide ``load()``, ``displacement()``, ``kinetic_energy()``, ``broken_counts()``, ``scale``,
     ``d`` (particle diameter [m]), ``rate`` (the load line's speed now [m/s]), ``_change_rate``,
     ``engine``, ``lam.law`` (the law functor) and ``front_roles`` (names of the roles whose
-    failure advances the crack).
+    failure advances the crack). *hold*: whether the load line is held at the crack's start
+    (module docstring; ``DCBParams.hold``).
 
     ``rows`` records every control step (``COLUMNS``)."""
 
     COLUMNS = ("iter", "displacement", "rate", "ratio", "failure_index", "epsilon", "frequency",
-               "broken_primary", "near")
-    UNITS = ("-", "mm", "m/s", "-", "-", "-", "rad/s", "-", "-")
+               "broken_primary", "near", "hold")
+    UNITS = ("-", "mm", "m/s", "-", "-", "-", "rad/s", "-", "-", "-")
 
-    def __init__(self, test, tolerance, period=100, near=None, free=None, update=3):
+    def __init__(self, test, tolerance, period=100, near=None, free=None, update=3, hold=True):
         near = NEAR if near is None else near
         free = FREE if free is None else free
         for name, value in (("tolerance", tolerance), ("near", near), ("free", free)):
@@ -91,6 +103,10 @@ class LoadingController:
         self.start_rate = test.rate
         self.v_max = 1e-3 * test.d / O.dt
         self.rows, self.was_near, self.epsilon = [], False, free
+        # the hold at the crack's start (_hold): holding now; the step it began and ended (None:
+        # not yet), the primary breaks counted and the step of the last one seen in it
+        self.hold, self.holding, self.hold_from, self.hold_until = bool(hold), False, None, None
+        self.hold_count, self.hold_break = 0, 0
         self.omega, self.omega_at, self.free_rate = self._start()
         self.on_check = []  # quasi-static checks that calibrate (calibrate), run once the interface nears failure
         test.add_runner(self.control, period, "delamLoadingController")
@@ -177,17 +193,36 @@ class LoadingController:
                 hook()
         if broken >= self.omega_at + self.update:
             self.omega, self.omega_at = self._frequency(), broken
+        self._hold(broken)
         delta = t.displacement()
         floor = 0.1 * self.start_rate if self.was_near else self.free_rate
-        aim = min(max(self.target() * self.omega * delta, floor), self.v_max)
-        # the speed relaxes toward its aim with the time constant pi / omega (in log: ratios matter)
-        share = min(1.0, self.period * O.dt * self.omega / math.pi)
-        new = t.rate * (aim / t.rate) ** share
+        if self.holding:  # at once: the crack runs within a fraction of a period
+            new = floor
+        else:
+            aim = min(max(self.target() * self.omega * delta, floor), self.v_max)
+            # the speed relaxes toward its aim with the time constant pi / omega (in log: ratios matter)
+            share = min(1.0, self.period * O.dt * self.omega / math.pi)
+            new = t.rate * (aim / t.rate) ** share
         if new != t.rate:
             t._change_rate(new / t.rate)
         self.epsilon = t.rate / (self.omega * delta) if delta > 0 else math.inf
         self.rows.append((O.iter, delta * 1e3, t.rate, self.ratio(), index, self.epsilon, self.omega, broken,
-                          float(self.was_near)))
+                          float(self.was_near), float(self.holding)))
+
+    def _hold(self, broken):
+        """Start, go on with or end the hold at the crack's start (module docstring), *broken*
+        primary bonds broken so far."""
+        if not self.hold or self.hold_until is not None:
+            return
+        if not self.holding:
+            if broken > 0:
+                self.holding, self.hold_from, self.hold_count, self.hold_break = True, O.iter, broken, O.iter
+            return
+        if broken > self.hold_count:
+            self.hold_count, self.hold_break = broken, O.iter
+        period = 2 * math.pi / self.omega / O.dt  # steps
+        if O.iter - self.hold_break >= period or O.iter - self.hold_from >= HOLD_PERIODS * period:
+            self.holding, self.hold_until = False, O.iter
 
     def calibrate(self, check, window):
         """Learn from a quasi-static check (``delam.quasistatic.distance``'s dict *check*) made over
@@ -198,6 +233,8 @@ class LoadingController:
         self.omega, self.omega_at = self._frequency(), self.test.broken_counts()[0]
         distance = float(check["distance"])
         start = O.iter - window
+        if self.holding or (self.hold_until is not None and start < self.hold_until):
+            return  # the hold's relaxation, not the cost of a speed
         recent = [row[5] for row in self.rows if row[0] >= start]
         if not recent or not math.isfinite(distance):
             return
@@ -211,13 +248,17 @@ class LoadingController:
         """What a checkpoint keeps."""
         return dict(rows=self.rows, coefficient=self.coefficient, calibrations=self.calibrations,
                     was_near=self.was_near, start_rate=self.start_rate, epsilon=self.epsilon,
-                    omega=self.omega, omega_at=self.omega_at, free_rate=self.free_rate)
+                    omega=self.omega, omega_at=self.omega_at, free_rate=self.free_rate,
+                    holding=self.holding, hold_from=self.hold_from, hold_until=self.hold_until,
+                    hold_count=self.hold_count, hold_break=self.hold_break)
 
     def restore(self, state):
         """Continue from a checkpoint's *state*."""
-        self.rows = [tuple(r) for r in state["rows"]]
+        # rows of a checkpoint made before the hold column: not held
+        self.rows = [tuple(r) + (0.0,) * (len(self.COLUMNS) - len(r)) for r in state["rows"]]
         self.calibrations = [tuple(c) for c in state["calibrations"]]
-        for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at", "free_rate"):
+        for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at", "free_rate",
+                    "holding", "hold_from", "hold_until", "hold_count", "hold_break"):
             setattr(self, key, state.get(key, getattr(self, key)))
 
     def summary(self):
@@ -225,11 +266,14 @@ class LoadingController:
         ``coefficient`` (the last measured distance per unit epsilon) [-], ``epsilon`` (at the end)
         [-], ``rate_swings`` (how often the speed turned between rising and falling after a
         change of more than 10%: ``swings``) [-], ``calibrations`` (quasi-static checks it
-        learnt from) [-], and ``rate_near`` and ``fixed_steps`` (``fixed_equivalent``)."""
+        learnt from) [-], ``hold_steps`` (steps of the hold at the crack's start, nan if none) [-],
+        and ``rate_near`` and ``fixed_steps`` (``fixed_equivalent``)."""
         rates = np.array([r[2] for r in self.rows]) if self.rows else np.array([self.test.rate])
+        held = (self.hold_until if self.hold_until is not None else O.iter) - self.hold_from \
+            if self.hold_from is not None else math.nan
         return dict(controlled=True, rate_min=float(rates.min()), rate_max=float(rates.max()),
                     coefficient=self.coefficient, epsilon=self.epsilon, rate_swings=len(swings(rates)),
-                    calibrations=len(self.calibrations), **self.fixed_equivalent())
+                    calibrations=len(self.calibrations), hold_steps=float(held), **self.fixed_equivalent())
 
     def fixed_equivalent(self):
         """What a fixed rate as careful as this run would cost: dict ``rate_near`` [m/s], the

@@ -48,6 +48,8 @@ class DCBParams:
     rate: float = 0.1              # m/s, opening rate of the two load points together (with control: at the start)
     control: bool = False          # the load line's speed set in the run by delam.control.LoadingController
                                    # (toward tolerance) instead of the fixed rate
+    hold: bool = True              # with control: the load line held at the crack's start until the crack
+                                   # arrests (delam.control); False: the controller's aim throughout
     slow_from: float = None        # m, load-point displacement from which the rate is slow_rate (None: one rate)
     slow_rate: float = None        # m/s, the rate from slow_from on
     damping: float = 0.0           # NewtonIntegrator local damping [-]

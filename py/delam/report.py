@@ -298,6 +298,8 @@ def control_text(s):
     if math.isfinite(s.get("fixed_steps", math.nan)):
         text += (f", {s['rate_near']:.3g} m/s near failure: a fixed rate at it would take "
                  f"{s['fixed_steps']:.0f} steps ({s['steps'] / s['fixed_steps']:.2f} of them run)")
+    if math.isfinite(s.get("hold_steps", math.nan)):
+        text += f"; held {s['hold_steps']:.0f} steps at the crack's start"
     return text
 
 

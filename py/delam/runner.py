@@ -502,7 +502,7 @@ def attach(test, prefix, quiet=False, checkpoint=300.0):
     controller = None
     if getattr(p, "control", False):
         from delam.control import LoadingController
-        controller = LoadingController(test, p.tolerance)
+        controller = LoadingController(test, p.tolerance, hold=getattr(p, "hold", True))
     check = QuasiStaticCheck(test, rec, controller=controller)
     if controller is not None:
         controller.on_check.append(lambda: check.measure(test.load(), report.SMOOTHING_WINDOW))
