@@ -115,6 +115,20 @@ def test_resuming_with_other_parameters_is_refused_naming_them(tmp_path):
     t = dcb.DCB(dcb.params("paper", **{**SMALL, "target": 3e-3}))  # further: allowed
     runner.Checkpoint(t, runner.Recorder(t, quiet=True), prefix, every=0).load()
     assert O.iter == 200
+    # a checkpoint made before a parameter existed: it had the parameter's default, so a run at the
+    # default resumes it and one at another value is refused, naming it
+    state = prefix + "-checkpoint.json"
+    with open(state) as f:
+        saved = json.load(f)
+    del saved["params"]["hold"]
+    with open(state, "w") as f:
+        json.dump(saved, f)
+    t = dcb.DCB(dcb.params("paper", **{**SMALL, "hold": False}))
+    with pytest.raises(ValueError, match="hold"):
+        runner.Checkpoint(t, runner.Recorder(t, quiet=True), prefix, every=0).load()
+    t = dcb.DCB(dcb.params("paper", **SMALL))
+    runner.Checkpoint(t, runner.Recorder(t, quiet=True), prefix, every=0).load()
+    assert O.iter == 200
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])

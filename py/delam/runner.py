@@ -405,8 +405,10 @@ class Checkpoint:
         with open(state) as f:
             saved = json.load(f)
         now = json.loads(json.dumps(asdict(self.test.p)))  # as the file holds them (tuples become lists)
+        # a parameter added since the checkpoint was made had its default then
+        default = json.loads(json.dumps(asdict(type(self.test.p)())))
         changed = sorted(k for k in set(now) | set(saved["params"])
-                         if k not in RESUMABLE_CHANGES and now.get(k) != saved["params"].get(k))
+                         if k not in RESUMABLE_CHANGES and now.get(k) != saved["params"].get(k, default.get(k)))
         if changed:
             raise ValueError(f"checkpoint: {state} was made with other parameters: {', '.join(changed)} "
                              "(only the target may change on resuming)")
