@@ -138,13 +138,13 @@ def test_every_test_is_controlled_toward_its_tolerance(tmp_path, name):
 
 def _assert_held_at_the_crack_start(test, rows):
     """The controller's rows (``LoadingController.COLUMNS``) show the hold at the crack's start:
-    from the first control step that sees a primary bond broken, the speed is the floor (a tenth of
-    the start rate) until no primary bond has broken for a period of the loading mode (2 pi /
+    from the first control step that sees a primary bond broken, the speed is the floor
+    (``control.FLOOR`` of the start rate) until no primary bond has broken for a period of the loading mode (2 pi /
     omega), and then rises."""
     held = np.flatnonzero(rows[:, 9] > 0)
     assert len(held) and held[0] == np.argmax(rows[:, 7] > 0)  # from the crack's start
     assert np.all(np.diff(held) == 1)  # once, without a break
-    floor = 0.1 * test.p.rate
+    floor = control.FLOOR * test.p.rate
     assert rows[held, 2] == pytest.approx(floor)
     end = held[-1] + 1
     assert end < len(rows)  # it ended before the run did

@@ -46,7 +46,7 @@ proportion to it.
   response time, whatever the tolerance). A check made over steps of the hold does not calibrate:
   its distance is the crack's relaxation, not the cost of a speed.
 
-After the front has neared failure the speed never falls below a tenth of the start rate (an
+After the front has neared failure the speed never falls below ``FLOOR``, a tenth of the start rate (an
 undamped run still progresses); it never exceeds ``v_max``, a speed at which the load line moves 1/1000 of a
 particle diameter per step. The measured sqrt(K / U) is recorded beside epsilon: the difference is
 the energy of vibrations and of breaks not yet damped. Nothing comes from the test's LEFM answer;
@@ -72,6 +72,9 @@ FREE = 0.1
 #: The longest hold at the crack's start, in periods of the loading mode: a crack that goes on
 #: breaking at the floor's speed grows stably, and the controller's aim takes over.
 HOLD_PERIODS = 10
+#: The slowest speed once the front has neared failure, and the hold's, as a fraction of the start
+#: rate: an undamped run still progresses.
+FLOOR = 0.1
 
 
 class LoadingController:
@@ -195,7 +198,7 @@ class LoadingController:
             self.omega, self.omega_at = self._frequency(), broken
         self._hold(broken)
         delta = t.displacement()
-        floor = 0.1 * self.start_rate if self.was_near else self.free_rate
+        floor = FLOOR * self.start_rate if self.was_near else self.free_rate
         if self.holding:  # at once: the crack runs within a fraction of a period
             new = floor
         else:
