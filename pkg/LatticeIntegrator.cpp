@@ -76,7 +76,8 @@ void LatticeIntegrator::action()
 }
 
 // NewtonIntegrator::action for standalone spheres in an aperiodic scene without density scaling: the same arithmetic in the
-// same order, but the rotation increment's series and the energy terms, summed over the bodies before they are added.
+// same order, but the rotation increment's series and the energy terms, summed over the bodies before they are added. The
+// bodies go in 32 blocks, statically over the threads: each thread takes nearly the particles it gathered in the bond engine.
 void LatticeIntegrator::integrate()
 {
 	scene->forces.sync();
@@ -84,21 +85,49 @@ void LatticeIntegrator::integrate()
 		LOG_WARN(
 		        "O.forces last reset in step " << scene->forces.lastReset << ", while the current step is " << scene->iter
 		                                       << ". Did you forget to include ForceResetter in O.engines?");
+	constexpr long nBlocks = 32; // as many as the bond engine's chunks: even shares for 1, 2, 4, ... threads
+	const long     n       = long(scene->bodies->body.size());
+	Real           maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
+	bool           other = false;
+#pragma omp parallel for schedule(static) reduction(max : maxDisp) reduction(+ : dissipated, kinTrans, kinRot, gravityWork) reduction(|| : other)
+	for (long k = 0; k < nBlocks; k++) {
+		Sums sums;
+		integrateRange(k * n / nBlocks, (k + 1) * n / nBlocks, sums);
+		maxDisp = math::max(maxDisp, sums.maxDisp);
+		dissipated += sums.dissipated;
+		kinTrans += sums.kinTrans;
+		kinRot += sums.kinRot;
+		gravityWork += sums.gravityWork;
+		other = other or sums.other;
+	}
+	maxVelocitySq = maxDisp;
+	otherBodies   = other; // for the next step's check
+	if (scene->trackEnergy) {
+		if (damping != 0) scene->energy->add(dissipated, "nonviscDamp", nonviscDampIx, /*non-incremental*/ false);
+		if (not kinSplit) scene->energy->add(kinTrans + kinRot, "kinetic", kinEnergyIx, /*non-incremental*/ true);
+		else {
+			scene->energy->add(kinTrans, "kinTrans", kinEnergyTransIx, true);
+			scene->energy->add(kinRot, "kinRot", kinEnergyRotIx, true);
+		}
+		scene->energy->add(gravityWork, "gravWork", fieldWorkIx, /*non-incremental*/ false);
+	}
+}
+
+// The bodies from begin to end (ids). Compiled for baseline x86-64 and for x86-64-v3 (AVX2, FMA), the one for the machine
+// chosen at load time (YADE's own build is baseline), as the bond engine's loop.
+[[gnu::target_clones("arch=x86-64-v3", "default")]] void LatticeIntegrator::integrateRange(long begin, long end, Sums& sums)
+{
 	const Real  dt         = scene->dt;
 	const auto& bodies     = scene->bodies->body; // the container's vector: BodyContainer::operator[] is not inline
-	const long  n          = long(bodies.size());
 	const Real  damping    = this->damping;
 	const bool  damped     = damping != 0;
 	const bool  hasGravity = gravity != Vector3r::Zero();
 	const bool  energy     = scene->trackEnergy;
-	Real        maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
-	bool        other = false;
-#pragma omp parallel for schedule(static) reduction(max : maxDisp) reduction(+ : dissipated, kinTrans, kinRot, gravityWork) reduction(|| : other)
-	for (long id = 0; id < n; id++) {
+	for (long id = begin; id < end; id++) {
 		ParallelBondEngine::prefetchState(bodies, id);
 		const Body* b = bodies[id].get();
 		if (not b) continue;
-		other = other or not supported(*b);
+		sums.other = sums.other or not supported(*b);
 		if ((mask > 0) and not b->maskCompatible(mask)) continue;
 #ifdef YADE_MPI
 		if (scene->subdomain != b->subdomain or b->getIsSubdomain() or b->getIsFluidDomainBbox()) continue;
@@ -109,10 +138,10 @@ void LatticeIntegrator::integrate()
 		const Vector3r& m       = scene->forces.getTorque(id);
 		if (energy) { // NewtonIntegrator::updateEnergy, before the velocities change; summed here, added once
 			if (damped and s.isDamped)
-				dissipated += (s.vel.cwiseAbs().dot((f + s.mass * gravity).cwiseAbs()) + s.angVel.cwiseAbs().dot(m.cwiseAbs())) * damping * dt;
-			kinTrans += 0.5 * s.mass * s.vel.squaredNorm();
-			kinRot += 0.5 * s.angVel.dot(s.inertia.cwiseProduct(s.angVel));
-			gravityWork -= gravity.dot(s.vel) * s.mass * dt;
+				sums.dissipated += (s.vel.cwiseAbs().dot((f + s.mass * gravity).cwiseAbs()) + s.angVel.cwiseAbs().dot(m.cwiseAbs())) * damping * dt;
+			sums.kinTrans += 0.5 * s.mass * s.vel.squaredNorm();
+			sums.kinRot += 0.5 * s.angVel.dot(s.inertia.cwiseProduct(s.angVel));
+			sums.gravityWork -= gravity.dot(s.vel) * s.mass * dt;
 		}
 		if (blocked != State::DOF_ALL) {
 			Vector3r linAccel, angAccel;
@@ -141,19 +170,8 @@ void LatticeIntegrator::integrate()
 		if (b->bound) { // NewtonIntegrator::saveMaximaDisplacement: above 1 tells the collider to run
 			const Vector3r disp = s.pos - b->bound->refPos;
 			const Real     most = math::max(math::abs(disp[0]), math::max(math::abs(disp[1]), math::abs(disp[2])));
-			maxDisp             = math::max(maxDisp, (not most or most < b->bound->sweepLength) ? Real(0.5) : Real(2));
+			sums.maxDisp        = math::max(sums.maxDisp, (not most or most < b->bound->sweepLength) ? Real(0.5) : Real(2));
 		}
-	}
-	maxVelocitySq = maxDisp;
-	otherBodies   = other; // for the next step's check
-	if (energy) {
-		if (damped) scene->energy->add(dissipated, "nonviscDamp", nonviscDampIx, /*non-incremental*/ false);
-		if (not kinSplit) scene->energy->add(kinTrans + kinRot, "kinetic", kinEnergyIx, /*non-incremental*/ true);
-		else {
-			scene->energy->add(kinTrans, "kinTrans", kinEnergyTransIx, true);
-			scene->energy->add(kinRot, "kinRot", kinEnergyRotIx, true);
-		}
-		scene->energy->add(gravityWork, "gravWork", fieldWorkIx, /*non-incremental*/ false);
 	}
 }
 

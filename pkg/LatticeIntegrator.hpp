@@ -8,7 +8,13 @@ namespace yade {
 class LatticeIntegrator : public NewtonIntegrator {
 	// Why the fast loop cannot take this step, or nullptr: a case it leaves to NewtonIntegrator's own loop.
 	const char* unsupported();
-	void        integrate(); // the fast loop
+	// What a block of bodies adds to the step's maxima and energy terms.
+	struct Sums {
+		Real maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
+		bool other   = false; // a body the fast loop does not integrate
+	};
+	void integrate(); // the fast loop
+	void integrateRange(long begin, long end, Sums& sums);
 	// Whether the fast loop integrates this body: a standalone sphere (not a clump or its member, not aspherical).
 	static bool supported(const Body& b) { return b.isStandalone() and not b.isAspherical(); }
 	size_t      checkedBodies = size_t(-1); // size of the body container at the last full scan of the flags
