@@ -58,7 +58,7 @@ def test_resumed_run_gives_the_uninterrupted_curve_and_breaks(case, tmp_path):
     assert O.iter == steps
     assert np.array_equal(rec2.table, whole, equal_nan=True)  # the energy columns are nan (not tracked)
     assert ck2.check.rows == checks
-    assert controlled is None or ck2.controller.rows == controlled
+    assert controlled is None or np.array_equal(ck2.controller.rows, controlled, equal_nan=True)  # (no hold check: nan)
     resumed = breaks.break_record(t2.lam.law)
     for key in ("iter", "ids", "GI", "GII", "energy"):
         assert np.array_equal(resumed[key], whole_breaks[key]), key

@@ -133,14 +133,16 @@ def test_every_test_is_controlled_toward_its_tolerance(tmp_path, name):
     first = int(np.argmax(rows[:, 8] > 0))
     assert 0 < first and rows[first, 7] == 0  # near failure before the first primary bond broke
     assert rows[:first, 2].max() > 2 * rows[-1, 2]  # fast while nothing was near failure, slow after
-    _assert_held_at_the_crack_start(test, rows)
+    _assert_held_at_the_crack_start(test, rows, s)
 
 
-def _assert_held_at_the_crack_start(test, rows):
+def _assert_held_at_the_crack_start(test, rows, summary):
     """The controller's rows (``LoadingController.COLUMNS``) show the hold at the crack's start:
     from the first control step that sees a primary bond broken, the speed is the floor
-    (``control.FLOOR`` of the start rate) until no primary bond has broken for a period of the loading mode (2 pi /
-    omega), and then rises."""
+    (``control.FLOOR`` of the start rate) until no primary bond has broken for a period of the
+    loading mode (2 pi / omega), or a check in the hold, made once a period, finds the run within
+    its tolerance of the statics of its crack state, or the cap (``HOLD_PERIODS``) is reached,
+    whichever comes first (the summary names which); then the speed rises."""
     held = np.flatnonzero(rows[:, 9] > 0)
     assert len(held) and held[0] == np.argmax(rows[:, 7] > 0)  # from the crack's start
     assert np.all(np.diff(held) == 1)  # once, without a break
@@ -151,9 +153,59 @@ def _assert_held_at_the_crack_start(test, rows):
     last = held[0] + int(np.argmax(rows[held, 7] == rows[held[-1], 7]))  # the hold's last primary break
     period = 2 * math.pi / rows[end, 6] / O.dt  # steps, as the step that ended it had it
     quiet, whole = rows[end, 0] - rows[last, 0], rows[end, 0] - rows[held[0], 0]
-    assert quiet >= period - 1 or whole >= control.HOLD_PERIODS * period - 1
-    assert quiet <= period + 200 or whole <= control.HOLD_PERIODS * period + 200  # (control steps 100 apart)
+    checks = np.flatnonzero(np.isfinite(rows[:, 10]))
+    assert np.all(np.isin(checks, np.r_[held, end]))  # checks only in the hold
+    assert np.all(np.diff(rows[np.r_[held[0], checks], 0]) >= period - 201)  # a period apart (steps 100 apart)
+    assert summary["hold_checks"] == len(checks)
+    if summary["hold_end"] == "caught up":  # the check of the step that ended it, and no earlier one, within
+        assert checks[-1] == end and abs(rows[end, 10]) <= test.p.tolerance
+        assert np.all(np.abs(rows[checks[:-1], 10]) > test.p.tolerance)
+        assert quiet <= period + 200 and whole <= control.HOLD_PERIODS * period + 200
+    else:
+        assert not np.any(np.abs(rows[checks, 10]) <= test.p.tolerance)
+        assert summary["hold_end"] == ("quiet" if quiet >= period - 1 else "cap")
+        assert quiet >= period - 1 or whole >= control.HOLD_PERIODS * period - 1
+        assert quiet <= period + 200 or whole <= control.HOLD_PERIODS * period + 200  # (control steps 100 apart)
     assert rows[end:, 2].max() > 2 * floor  # the speed rose again
+
+
+def test_the_hold_ends_when_its_check_finds_the_crack_caught_up_or_after_a_quiet_period():
+    """The hold's rule (``LoadingController._hold``) on its own, over real steps of an empty scene
+    and a crack that goes on breaking a primary bond every 30 steps (stable growth at the floor):
+    a quasi-static check once a period of the loading mode (here 200 steps) from the hold's start,
+    a singular crack state (nan) holding on, the first check within the tolerance ending it
+    (``caught up``); without checks the cap ends it (``HOLD_PERIODS`` periods); a crack that stops
+    breaking ends it a period after its last break (``quiet``), before a check is due."""
+    O.reset()
+    O.dt, O.engines = 1.0, []
+    period = 200
+
+    class Stub:  # the controller's state that _hold reads
+        hold, hold_until, holding, hold_count, hold_break, hold_from, hold_checked = True, None, False, 0, 0, 0, None
+        omega, tolerance, hold_distance, hold_end = 2 * math.pi / period, 0.02, math.nan, None
+        test = None
+        _hold, _end_hold = control.LoadingController._hold, control.LoadingController._end_hold
+
+    def drive(distances, breaks_every=30, steps=3000):
+        c, asked = Stub(), []
+        c.hold_check = (lambda: asked.append(O.iter) or dict(distance=distances[len(asked) - 1])) if distances else None
+        O.run(100, True)  # the crack starts at step 100
+        start, broken = O.iter, 1
+        while c.hold_end is None and O.iter < start + steps:
+            c._hold(broken)
+            O.run(10, True)
+            if breaks_every and (O.iter - start) % breaks_every == 0:
+                broken += 1
+        return c, start, asked
+
+    c, start, asked = drive([0.3, math.nan, -0.01, 0.0])
+    assert c.hold_end == "caught up" and not c.holding and c.hold_until == asked[2]
+    assert np.diff([start] + asked).tolist() == [period] * 3  # once a period, from the hold's start
+    assert c.hold_distance == -0.01
+    c, start, asked = drive(None)
+    assert c.hold_end == "cap" and c.hold_until - start == control.HOLD_PERIODS * period
+    c, start, asked = drive([0.3] * 20, breaks_every=0)
+    assert c.hold_end == "quiet" and c.hold_until - start == period and not asked
 
 
 @pytest.mark.slow
@@ -171,7 +223,7 @@ def test_the_hold_at_the_crack_start_takes_the_crack_run_out_of_the_peak(tmp_pat
         out[hold] = s
         rows = np.loadtxt(tmp_path / f"h{hold}-control.csv", delimiter=",", skiprows=1, ndmin=2)
         if hold:
-            _assert_held_at_the_crack_start(test, rows)
+            _assert_held_at_the_crack_start(test, rows, s)
         else:
             assert not np.any(rows[:, 9]) and math.isnan(s["hold_steps"])
     assert abs(out[True]["start_static_peak_error"]) < 0.05

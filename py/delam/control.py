@@ -43,8 +43,13 @@ proportion to it.
   smoothly. In the quasi-static limit a crack that starts runs at a fixed displacement until it
   arrests; a run's crack needs time to run, during which a moving load line keeps loading the arm
   that has not yet unloaded (the load's excess then is about the line's advance over the arm's
-  response time, whatever the tolerance). A check made over steps of the hold does not calibrate:
-  its distance is the crack's relaxation, not the cost of a speed.
+  response time, whatever the tolerance). A crack that goes on growing at the floor's speed grows
+  stably (an ELS's): it has caught up with its statics, and holding longer costs steps for
+  nothing. So once a period, while the hold lasts, a quasi-static check (*hold_check*, the run's
+  ``QuasiStaticCheck``) compares the run's load with the statics of its crack state, and the hold
+  ends as soon as that distance is within the tolerance (the rows' ``hold_distance``). A check
+  made over steps of the hold does not calibrate: its distance is the crack's relaxation, not the
+  cost of a speed.
 
 After the front has neared failure the speed never falls below ``FLOOR``, a tenth of the start rate (an
 undamped run still progresses); it never exceeds ``v_max``, a speed at which the load line moves 1/1000 of a
@@ -89,8 +94,10 @@ class LoadingController:
     ``rows`` records every control step (``COLUMNS``)."""
 
     COLUMNS = ("iter", "displacement", "rate", "ratio", "failure_index", "epsilon", "frequency",
-               "broken_primary", "near", "hold")
-    UNITS = ("-", "mm", "m/s", "-", "-", "-", "rad/s", "-", "-", "-")
+               "broken_primary", "near", "hold", "hold_distance")
+    UNITS = ("-", "mm", "m/s", "-", "-", "-", "rad/s", "-", "-", "-", "-")
+    #: what a row of an older checkpoint, without the last columns, had there: not held, no check
+    PADDING = (0.0, math.nan)
 
     def __init__(self, test, tolerance, period=100, near=None, free=None, update=3, hold=True):
         near = NEAR if near is None else near
@@ -110,6 +117,10 @@ class LoadingController:
         # not yet), the primary breaks counted and the step of the last one seen in it
         self.hold, self.holding, self.hold_from, self.hold_until = bool(hold), False, None, None
         self.hold_count, self.hold_break = 0, 0
+        # the hold's own checks: a callable giving quasistatic.distance's dict now (delam.runner.attach
+        # sets it), the step of the last one and the distance it found in this control step (the
+        # row's hold_distance); why the hold ended
+        self.hold_check, self.hold_checked, self.hold_distance, self.hold_end = None, None, math.nan, None
         self.omega, self.omega_at, self.free_rate = self._start()
         self.on_check = []  # quasi-static checks that calibrate (calibrate), run once the interface nears failure
         test.add_runner(self.control, period, "delamLoadingController")
@@ -196,6 +207,7 @@ class LoadingController:
                 hook()
         if broken >= self.omega_at + self.update:
             self.omega, self.omega_at = self._frequency(), broken
+        self.hold_distance = math.nan
         self._hold(broken)
         delta = t.displacement()
         floor = FLOOR * self.start_rate if self.was_near else self.free_rate
@@ -210,7 +222,7 @@ class LoadingController:
             t._change_rate(new / t.rate)
         self.epsilon = t.rate / (self.omega * delta) if delta > 0 else math.inf
         self.rows.append((O.iter, delta * 1e3, t.rate, self.ratio(), index, self.epsilon, self.omega, broken,
-                          float(self.was_near), float(self.holding)))
+                          float(self.was_near), float(self.holding), self.hold_distance))
 
     def _hold(self, broken):
         """Start, go on with or end the hold at the crack's start (module docstring), *broken*
@@ -220,12 +232,25 @@ class LoadingController:
         if not self.holding:
             if broken > 0:
                 self.holding, self.hold_from, self.hold_count, self.hold_break = True, O.iter, broken, O.iter
+                self.hold_checked = O.iter
             return
         if broken > self.hold_count:
             self.hold_count, self.hold_break = broken, O.iter
         period = 2 * math.pi / self.omega / O.dt  # steps
-        if O.iter - self.hold_break >= period or O.iter - self.hold_from >= HOLD_PERIODS * period:
-            self.holding, self.hold_until = False, O.iter
+        if O.iter - self.hold_break >= period:
+            self._end_hold("quiet")
+        elif O.iter - self.hold_from >= HOLD_PERIODS * period:
+            self._end_hold("cap")
+        elif self.hold_check is not None and O.iter - self.hold_checked >= period:
+            self.hold_checked = O.iter
+            self.hold_distance = float(self.hold_check()["distance"])
+            if abs(self.hold_distance) <= self.tolerance:  # nan (a singular crack state) holds on
+                self._end_hold("caught up")
+
+    def _end_hold(self, why):
+        """End the hold now; *why*: ``quiet`` (a period without a primary break), ``caught up``
+        (a check within the tolerance) or ``cap`` (``HOLD_PERIODS``)."""
+        self.holding, self.hold_until, self.hold_end = False, O.iter, why
 
     def calibrate(self, check, window):
         """Learn from a quasi-static check (``delam.quasistatic.distance``'s dict *check*) made over
@@ -253,15 +278,17 @@ class LoadingController:
                     was_near=self.was_near, start_rate=self.start_rate, epsilon=self.epsilon,
                     omega=self.omega, omega_at=self.omega_at, free_rate=self.free_rate,
                     holding=self.holding, hold_from=self.hold_from, hold_until=self.hold_until,
-                    hold_count=self.hold_count, hold_break=self.hold_break)
+                    hold_count=self.hold_count, hold_break=self.hold_break, hold_checked=self.hold_checked,
+                    hold_end=self.hold_end)
 
     def restore(self, state):
         """Continue from a checkpoint's *state*."""
-        # rows of a checkpoint made before the hold column: not held
-        self.rows = [tuple(r) + (0.0,) * (len(self.COLUMNS) - len(r)) for r in state["rows"]]
+        # rows of a checkpoint made before the hold's columns: not held, no check
+        self.rows = [tuple(r) + self.PADDING[len(r) - len(self.COLUMNS):] if len(r) < len(self.COLUMNS) else tuple(r)
+                     for r in state["rows"]]
         self.calibrations = [tuple(c) for c in state["calibrations"]]
         for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at", "free_rate",
-                    "holding", "hold_from", "hold_until", "hold_count", "hold_break"):
+                    "holding", "hold_from", "hold_until", "hold_count", "hold_break", "hold_checked", "hold_end"):
             setattr(self, key, state.get(key, getattr(self, key)))
 
     def summary(self):
@@ -270,13 +297,16 @@ class LoadingController:
         [-], ``rate_swings`` (how often the speed turned between rising and falling after a
         change of more than 10%: ``swings``) [-], ``calibrations`` (quasi-static checks it
         learnt from) [-], ``hold_steps`` (steps of the hold at the crack's start, nan if none) [-],
-        and ``rate_near`` and ``fixed_steps`` (``fixed_equivalent``)."""
+        ``hold_end`` (why it ended: ``quiet``, ``caught up``, ``cap``; None if it did not),
+        ``hold_checks`` (the quasi-static checks made in it) [-], and ``rate_near`` and
+        ``fixed_steps`` (``fixed_equivalent``)."""
         rates = np.array([r[2] for r in self.rows]) if self.rows else np.array([self.test.rate])
         held = (self.hold_until if self.hold_until is not None else O.iter) - self.hold_from \
             if self.hold_from is not None else math.nan
         return dict(controlled=True, rate_min=float(rates.min()), rate_max=float(rates.max()),
                     coefficient=self.coefficient, epsilon=self.epsilon, rate_swings=len(swings(rates)),
-                    calibrations=len(self.calibrations), hold_steps=float(held), **self.fixed_equivalent())
+                    calibrations=len(self.calibrations), hold_steps=float(held), hold_end=self.hold_end,
+                    hold_checks=sum(1 for r in self.rows if math.isfinite(r[10])), **self.fixed_equivalent())
 
     def fixed_equivalent(self):
         """What a fixed rate as careful as this run would cost: dict ``rate_near`` [m/s], the

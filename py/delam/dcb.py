@@ -49,7 +49,8 @@ class DCBParams:
     control: bool = False          # the load line's speed set in the run by delam.control.LoadingController
                                    # (toward tolerance) instead of the fixed rate
     hold: bool = True              # with control: the load line held at the crack's start until the crack
-                                   # arrests (delam.control); False: the controller's aim throughout
+                                   # arrests or catches up with its statics (delam.control); False: the
+                                   # controller's aim throughout
     slow_from: float = None        # m, load-point displacement from which the rate is slow_rate (None: one rate)
     slow_rate: float = None        # m/s, the rate from slow_from on
     damping: float = 0.0           # NewtonIntegrator local damping [-]

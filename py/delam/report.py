@@ -300,6 +300,10 @@ def control_text(s):
                  f"{s['fixed_steps']:.0f} steps ({s['steps'] / s['fixed_steps']:.2f} of them run)")
     if math.isfinite(s.get("hold_steps", math.nan)):
         text += f"; held {s['hold_steps']:.0f} steps at the crack's start"
+        why = {"quiet": "a period without a primary break", "caught up": "its crack caught up with its statics",
+               "cap": "the longest hold"}.get(s.get("hold_end"))
+        if why:
+            text += f" (to {why})"
     return text
 
 

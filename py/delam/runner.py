@@ -229,20 +229,29 @@ class QuasiStaticCheck:
         return True
 
     def measure(self, load=None, window=None):
-        """``quasistatic.distance`` now, for *load* [N] averaged over the last *window* samples
-        (``averaged_load`` over ``window()`` samples if None); the controller, if any, calibrates
-        on it."""
-        from delam import quasistatic
+        """``distance_now`` (*load*, *window*); the controller, if any, calibrates on it."""
         if window is None:
             window = min(self.window(), len(self.recorder.rows))
-        if load is None:
-            load = self.averaged_load(window)
-        rows = self.recorder.rows
-        span = rows[-1][0] - rows[-window][0] if len(rows) >= window > 0 else 0.0  # displacement averaged over [mm]
-        out = quasistatic.distance(self.test, load, span)
+        out = self.distance_now(load, window)
         if self.controller is not None and math.isfinite(out["distance"]):
             self.controller.calibrate(out, window * self.recorder.interval)
         return out
+
+    def distance_now(self, load=None, window=None):
+        """``quasistatic.distance`` now, for *load* [N] averaged over the last *window* samples
+        (``averaged_load`` over ``window()`` samples if None), without a row and without
+        calibrating: what the controller's hold at the crack's start asks to tell whether the
+        crack has caught up with its statics."""
+        from delam import quasistatic
+        rows = self.recorder.rows
+        if window is None:
+            window = min(self.window(), len(rows))
+        if load is None:
+            if window < 1:
+                return dict(distance=math.nan, failure_index=math.nan)
+            load = self.averaged_load(window)
+        span = rows[-1][0] - rows[-window][0] if len(rows) >= window > 0 else 0.0  # displacement averaged over [mm]
+        return quasistatic.distance(self.test, load, span)
 
     def state(self):
         """What a checkpoint keeps."""
@@ -508,6 +517,7 @@ def attach(test, prefix, quiet=False, checkpoint=300.0):
     check = QuasiStaticCheck(test, rec, controller=controller)
     if controller is not None:
         controller.on_check.append(lambda: check.measure(test.load(), report.SMOOTHING_WINDOW))
+        controller.hold_check = check.distance_now
     return rec, check, controller, Checkpoint(test, rec, prefix, checkpoint, check, controller)
 
 
