@@ -314,6 +314,23 @@ def test_a_crack_that_lags_is_measured_against_the_load_at_which_it_became_criti
     assert out["distance"] == pytest.approx(0.2, rel=1e-9)
 
 
+def test_the_statics_of_a_check_are_stiffened_as_the_beam_by_its_elastica(monkeypatch):
+    """A short ELS (2 layers, L = 50 mm) at 4 mm of deflection with no bond broken, carrying its
+    linear static load times its elastica's stiffening (``ELS.geometric_stiffening``, more than
+    1% there): the check's static load is the linear one times that factor, and the distance is
+    then only the crack's lag (the state became critical at 1/sqrt(F) of that load, the test
+    above); a DCB's static load (no elastica) is the linear one."""
+    t = els.ELS(els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022))
+    d = 4.0  # mm
+    monkeypatch.setattr(t, "displacement", lambda: d * 1e-3)
+    g = t.geometric_stiffening(d * 1e-3)
+    assert g > 1.01
+    per_mm = quasistatic.opening(t)[1]
+    out = quasistatic.distance(t, per_mm * d * g)
+    assert out["static"] == pytest.approx(per_mm * d * g, rel=1e-9)
+    assert out["failure_index"] > 1 and out["distance"] == pytest.approx(math.sqrt(out["failure_index"]) - 1, rel=1e-9)
+
+
 def test_a_crack_that_ran_ahead_is_measured_against_the_state_the_limit_stops_at(monkeypatch):
     """A short DCB's quasi-static break sequence (``break_sequence``: each state's critical opening,
     the scale) cut at three primary breaks p0 < p1 < p2, and an opening d between the scales of

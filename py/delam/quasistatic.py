@@ -293,6 +293,12 @@ def distance(test, load, span=0.0):
       in displacement the load would turn into a large one (the limit's peak against the run's
       post-peak load).
 
+    - The DEM turns its beams' rotations as they are, linear statics does not: the static loads
+      are stiffened by the test's elastica at this displacement (``geometric_stiffening``: ELS,
+      FRMM; 1 for the others), as the summary's comparison with the limit is (``delam.report``).
+      Else a check of an ELS or FRMM past its peak counts the beam's geometric stiffening as
+      distance, which no slower loading takes away.
+
     Returns a dict: ``displacement`` [mm], ``load``, ``static`` (the static load of the run's
     crack state), ``reference`` (the load the distance is against) [N], ``failure_index`` (F of
     the run's crack state) [-], ``restored`` (the bonds undone) [-], ``distance`` =
@@ -329,7 +335,8 @@ def distance(test, load, span=0.0):
     if not energy > 0:  # K u = f singular: the broken bonds left a mechanism in the linear lattice
         return dict(displacement=d, load=load, static=math.nan, reference=math.nan, failure_index=math.nan,
                     restored=0, distance=math.nan, frequency=math.nan)
-    static = per_mm * d
+    g = geometric_stiffening(test, d)
+    static = per_mm * d * g
     reference, undone = static / math.sqrt(max(index, 1.0)), 0
     j, after, reached = 1, None, index
     while index < 1 and len(when) and j <= last + int(advance[0] == 0):
@@ -337,13 +344,23 @@ def distance(test, load, span=0.0):
         if back_index > 1:
             break
         after = (reference, undone)
-        reference, undone, reached = back_mm * d, int(np.count_nonzero(undoing(j))), back_index
+        reference, undone, reached = back_mm * d * g, int(np.count_nonzero(undoing(j))), back_index
         j += 1
     if after is not None and reached * (1 + span / d) ** 2 > 1 and abs(load / after[0] - 1) < abs(load / reference - 1):
         reference, undone = after
     return dict(displacement=d, load=load, static=static, reference=reference, failure_index=index,
                 restored=undone, distance=load / reference - 1 if reference else math.nan,
                 frequency=rayleigh(u, energy))
+
+
+def geometric_stiffening(test, displacement):
+    """The factor on a linear static load of *test* at the load-point *displacement* [mm] for
+    its beam's geometric stiffening (the test's ``geometric_stiffening``, the elastica: ELS, FRMM),
+    which the DEM has and linear statics has not; 1 for a test without one (a DCB's arms turn too
+    little) and at no displacement [-]."""
+    if not hasattr(test, "geometric_stiffening") or not displacement > 0:
+        return 1.0
+    return float(test.geometric_stiffening(displacement * 1e-3))
 
 
 def rayleigh(u, energy):

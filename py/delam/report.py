@@ -108,14 +108,12 @@ def against_theory(theory, a_max, disp, load, period=math.nan):
 
 def limit_stiffening(test, disp):
     """The factor on the linear quasi-static limit's load at the load-point displacements *disp*
-    [mm] for the geometric stiffening of the test's beam (its ``geometric_stiffening``, the
-    elastica: ELS, FRMM, ENF), which the DEM has and linear statics has not; ones for a test
-    without one (the DCB's arms turn too little)."""
+    [mm] (``quasistatic.geometric_stiffening``, interpolated over 41 displacements)."""
     disp = np.asarray(disp, float)
     if not hasattr(test, "geometric_stiffening"):
         return np.ones_like(disp)
     at = np.linspace(0.0, max(float(disp.max()), 1e-9), 41)
-    return np.interp(disp, at, [test.geometric_stiffening(d * 1e-3) if d > 0 else 1.0 for d in at])
+    return np.interp(disp, at, [quasistatic.geometric_stiffening(test, d) for d in at])
 
 
 def against_static(rows, disp, load, period=math.nan, stiffening=None):
