@@ -113,9 +113,9 @@ void LatticeIntegrator::integrate()
 	}
 }
 
-// The bodies from begin to end (ids). Compiled for baseline x86-64 and for x86-64-v3 (AVX2, FMA), the one for the machine
-// chosen at load time (YADE's own build is baseline), as the bond engine's loop.
-[[gnu::target_clones("arch=x86-64-v3", "default")]] void LatticeIntegrator::integrateRange(long begin, long end, Sums& sums)
+// The bodies from begin to end (ids). Baseline x86-64 only, as NewtonIntegrator: a clone for x86-64-v3 gained 2% of the main
+// job's step, but its fused multiply-adds round otherwise and move runs whose course turns on rounding (doc/benchmarks.md).
+void LatticeIntegrator::integrateRange(long begin, long end, Sums& sums)
 {
 	const Real  dt         = scene->dt;
 	const auto& bodies     = scene->bodies->body; // the container's vector: BodyContainer::operator[] is not inline

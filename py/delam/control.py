@@ -290,6 +290,8 @@ class LoadingController:
         for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at", "free_rate",
                     "holding", "hold_from", "hold_until", "hold_count", "hold_break", "hold_checked", "hold_end"):
             setattr(self, key, state.get(key, getattr(self, key)))
+        if self.holding and self.hold_checked is None:  # a checkpoint made in a hold before its checks: from its start
+            self.hold_checked = self.hold_from
 
     def summary(self):
         """dict: ``controlled`` (True), ``rate_min``, ``rate_max`` [m/s] (the speeds it used),
