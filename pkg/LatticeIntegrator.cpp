@@ -113,8 +113,8 @@ void LatticeIntegrator::integrate()
 	}
 }
 
-// The bodies from begin to end (ids). Baseline x86-64 only, as NewtonIntegrator: a clone for x86-64-v3 gained 2% of the main
-// job's step, but its fused multiply-adds round otherwise and move runs whose course turns on rounding (doc/benchmarks.md).
+// The bodies from begin to end (ids). Baseline x86-64 only, as NewtonIntegrator: a clone for x86-64-v3 is a little faster, but
+// its fused multiply-adds round otherwise and move runs whose course turns on rounding (doc/benchmarks.md).
 void LatticeIntegrator::integrateRange(long begin, long end, Sums& sums)
 {
 	const Real  dt         = scene->dt;

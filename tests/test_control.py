@@ -183,7 +183,6 @@ def test_the_hold_ends_when_its_check_finds_the_crack_caught_up_or_after_a_quiet
     class Stub:  # the controller's state that _hold reads
         hold, hold_until, holding, hold_count, hold_break, hold_from, hold_checked = True, None, False, 0, 0, 0, None
         omega, tolerance, hold_distance, hold_end = 2 * math.pi / period, 0.02, math.nan, None
-        test = None
         _hold, _end_hold = control.LoadingController._hold, control.LoadingController._end_hold
 
     def drive(distances, breaks_every=30, steps=3000):

@@ -110,8 +110,6 @@ def limit_stiffening(test, disp):
     """The factor on the linear quasi-static limit's load at the load-point displacements *disp*
     [mm] (``quasistatic.geometric_stiffening``, interpolated over 41 displacements)."""
     disp = np.asarray(disp, float)
-    if not hasattr(test, "geometric_stiffening"):
-        return np.ones_like(disp)
     at = np.linspace(0.0, max(float(disp.max()), 1e-9), 41)
     return np.interp(disp, at, [quasistatic.geometric_stiffening(test, d) for d in at])
 
