@@ -201,7 +201,7 @@ def test_load_line_hinge_holds_the_slice_against_twist():
 
 
 @pytest.mark.parametrize("bad", [dict(rate=0), dict(rate=-1.0), dict(target=float("nan")), dict(damping=1.0),
-                                 dict(dt_safety=2.0), dict(dt_safety=1.35), dict(dt_fraction=0.0), dict(dt_fraction=1.1), dict(model_width=0.02), dict(interval=0),
+                                 dict(dt_safety=2.0), dict(dt_safety=1.35), dict(model_width=0.02), dict(interval=0),
                                  dict(a0=0.2), dict(layers=0), dict(GIc=-1.0), dict(model="two-bond"),
                                  dict(friction=-0.3), dict(model_rows=0), dict(model_rows=1000), dict(model_rows=1.5)])
 def test_bad_parameters_name_the_field(bad):

@@ -98,43 +98,21 @@ def test_time_step_above_the_critical_one_is_reduced_before_it_diverges(capfd):
 
 @pytest.mark.parametrize("name", ["DCB", "ELS"])
 def test_the_presets_time_step_lies_below_the_critical_step_of_their_lattice(name):
-    """The ``fast`` presets' step, 0.9 of the critical step, against the lattice's own highest
-    frequency (Lanczos on its stiffness and masses) found independently of the presets' own (here
-    by power iteration): below 2 / omega_max reduced by the local damping's force factor
-    sqrt(1 + damping), by the preset's fraction of that where the engine's bound is not lower; and the bond
-    engine's Gershgorin bound (``criticalDt``, which it enforces) is a lower bound of 2 / omega_max."""
-    from delam import els
+    """The ``fast`` presets' step, 1.2 sqrt(m / k), against the lattice's own highest frequency
+    (Lanczos on its stiffness and masses): below 2 / omega_max reduced by the local damping's
+    force factor sqrt(1 + damping); and the bond engine's Gershgorin bound (``criticalDt``, which it
+    enforces) is a lower bound of 2 / omega_max."""
+    from delam import els, statics
     if name == "DCB":
         test = dcb.DCB(dcb.params("fast"))
     else:
         test = els.ELS(els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3,
                                   a0=0.022))
-    assert test.p.dt_fraction == dcb.FAST["dt_fraction"]
-    critical = 2 / _power_iteration_frequency()
+    assert test.p.dt_safety == dcb.FAST["dt_safety"]
+    critical = 2 / statics.highest_frequency()
     assert O.dt * math.sqrt(1 + test.p.damping) < critical
-    if O.dt < test.engine.criticalDt:  # else the engine's own bound, which it enforces, is the step
-        assert O.dt * math.sqrt(1 + test.p.damping) == pytest.approx(test.p.dt_fraction * critical, rel=2e-3)
     assert test.engine.criticalDt <= critical * (1 + 1e-6)
     assert O.dt <= test.engine.criticalDt  # the engine did not have to reduce it
-
-
-def _power_iteration_frequency(iterations=3000):
-    """omega_max [rad/s] of the scene's bonded lattice by power iteration on M^-1 K (K from
-    ``statics.stiffness_matrix``, M the particles' masses and moments of inertia), a check of the
-    Lanczos value that sets the presets' step: the Rayleigh quotient of the iterate, from below."""
-    from delam import statics
-    k = statics.stiffness_matrix().tocsr()
-    mass = np.zeros((k.shape[0] // 6, 6))
-    for b in O.bodies:
-        mass[b.id] = (b.state.mass,) * 3 + tuple(b.state.inertia)
-    mass = mass.ravel()
-    free = np.flatnonzero((k.diagonal() > 0) & (mass > 0))
-    k, inv = k[free][:, free], 1 / mass[free]
-    x = np.random.default_rng(1).standard_normal(len(free))
-    for _ in range(iterations):
-        x = inv * (k @ x)
-        x /= np.linalg.norm(x)
-    return float(np.sqrt((x @ (k @ x)) / (x @ (mass[free] * x))))
 
 
 @pytest.mark.slow

@@ -55,9 +55,7 @@ class DCBParams:
     slow_rate: float = None        # m/s, the rate from slow_from on
     damping: float = 0.0           # NewtonIntegrator local damping [-]
     target: float = 12e-3          # m, final opening
-    dt_safety: float = 0.6         # fraction of sqrt(m/k) (packing.stable_dt), where dt_fraction is None
-    dt_fraction: float = None      # the time step as this fraction of the lattice's critical step
-                                   # 2 / (omega_max sqrt(1 + damping)) (critical_step); None: dt_safety
+    dt_safety: float = 0.6         # fraction of sqrt(m/k) (packing.stable_dt)
     density_scaling: float = 1.0   # particle masses and inertias x this (time step x its square root) [-]
     interval: int = 500            # steps between samples
     track_energy: bool = False
@@ -91,15 +89,14 @@ DOF_LETTERS = "xyzXYZ"
 #: each is from LEFM and from its quasi-static limit: doc/results.md.
 #: ``FAST`` and ``ACCURATE`` are what every test's ``fast`` and ``accurate`` presets add: the
 #: controller and its tolerance, and the tip-energy correction, one rule for every test and mode.
-#: Their time step is 0.9 of the lattice's own critical step, 2 / (omega_max sqrt(1 + damping))
-#: (``dt_fraction``, ``critical_step``): omega_max its highest frequency, by Lanczos on its stiffness
-#: and masses at the start, and local damping raising a force by up to 1 + damping. A run's accuracy
-#: does not depend on the step (doc/results.md, "The time step"), its cost is inversely proportional to it.
+#: Their time step is 1.2 sqrt(m / k) (``packing.stable_dt``), 85% of Gershgorin's bound sqrt(2 m / k) on
+#: the lattice's critical step 2 / omega_max, which it never exceeds: a run's accuracy does not depend
+#: on the step (doc/results.md, "The time step"), its cost is inversely proportional to it.
 #: The tip-energy share is measured on a ligament this many decay lengths long (``DCB.tip_specimen``;
 #: the arm's deflection there is e^-10 of the tip's), beyond the cells the measurement grows the
 #: crack over (``quasistatic.TIP_SKIP`` + ``TIP_CELLS``).
 TIP_LIGAMENT = 10.0
-FAST = dict(control=True, tolerance=0.05, tip_correction=True, dt_fraction=0.9)
+FAST = dict(control=True, tolerance=0.05, tip_correction=True, dt_safety=1.2)
 ACCURATE = dict(tolerance=0.02)
 PRESETS = {
     "paper": {},
@@ -117,10 +114,9 @@ def params(preset="paper", **overrides):
 
 def merge(preset, overrides):
     """A preset's fields with a user's *overrides*. The slice is one of ``model_width`` and
-    ``model_rows``, the time step one of ``dt_safety`` and ``dt_fraction``: the one the user gives
-    replaces the preset's other."""
+    ``model_rows``: the one the user gives replaces the preset's other."""
     out = dict(preset)
-    for given, other in (("model_width", "model_rows"), ("model_rows", "model_width"), ("dt_safety", "dt_fraction")):
+    for given, other in (("model_width", "model_rows"), ("model_rows", "model_width")):
         if overrides.get(given) is not None and other not in overrides:
             out.pop(other, None)
     return {**out, **overrides}
@@ -178,8 +174,6 @@ def check_params(p):
         raise ValueError(f"dt_safety must be at most sqrt(2 / (1 + damping)) = {math.sqrt(2 / (1 + p.damping)):.3f} "
                          f"(the step sqrt(2 m / k) is the undamped stability bound, and local damping raises a "
                          f"force by up to 1 + damping), got {p.dt_safety}")
-    if p.dt_fraction is not None and not 0 < p.dt_fraction <= 1:
-        raise ValueError(f"dt_fraction is a fraction of the lattice's critical step, in (0, 1]; got {p.dt_fraction!r}")
     packing.check_criterion(p.criterion, p.alpha, p.eta)
     if not (isinstance(p.interval, int) and p.interval >= 1):
         raise ValueError(f"interval must be an integer >= 1, got {p.interval!r}")
@@ -248,23 +242,13 @@ class DCB:
             self.runners.append(engines.runner(self.slow_down, p.interval, "delamSlowDown"))
         self.controllers = self._controllers()
         self.install_engines()
-        O.dt = packing.stable_dt(self.lam, p.dt_safety) if p.dt_fraction is None else self.critical_step(p.dt_fraction)
+        O.dt = packing.stable_dt(self.lam, p.dt_safety)
         self.gap0 = self._gap()
         self.target = p.target
         n_soft = sum(v for k, v in self.lam.bond_counts.items() if k.startswith("softening"))
         self.bonded_length = p.length - self.x_load - p.a0
         self.n_primary, self.n_soft = self.lam.bond_counts["primary"], n_soft
         self.theory = {c: self._theory(corrected=(c == "CBT")) for c in ("SBT", "CBT")}
-
-    def critical_step(self, fraction=1.0):
-        """*fraction* of the lattice's critical time step [s]: leap-frog is stable below 2 / omega_max,
-        omega_max the highest frequency of its bonds and masses (``statics.highest_frequency``), and
-        Cundall's local damping raises a force by up to 1 + damping, as a stiffer spring would, so
-        2 / (omega_max sqrt(1 + damping)); never above the bond engine's own bound
-        (``ParallelBondEngine.criticalDt``, which it enforces)."""
-        from delam import statics
-        step = fraction * 2 / (statics.highest_frequency() * math.sqrt(1 + self.p.damping))
-        return min(step, self.engine.criticalDt) if self.engine is not None else step
 
     @property
     def eta(self):
