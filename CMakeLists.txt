@@ -116,6 +116,8 @@ target_compile_definitions(delam PRIVATE ${YADE_DEFINITIONS})
 # -g: symbols and lines for profilers (perf); the code is the same as without. -fno-math-errno: a square root is one
 # instruction, which the bond loop's vectorised kinematics need (errno is never read)
 target_compile_options(delam PRIVATE -Wall -Wextra -Wno-unused-parameter -g -fno-math-errno)
+# The integrator's x86-64-v3 clone without fused multiply-adds: its results then equal the baseline's to the bit
+set_source_files_properties(${CMAKE_SOURCE_DIR}/pkg/LatticeIntegrator.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(delam PRIVATE Eigen3::Eigen -L${YADE_LIBDIR} yade)
 if("OPENMP" IN_LIST YADE_FEATURES)
   target_link_libraries(delam PRIVATE OpenMP::OpenMP_CXX)

@@ -80,19 +80,25 @@ void LatticeIntegrator::action()
 // bodies go in 32 blocks, statically over the threads: each thread takes nearly the particles it gathered in the bond engine.
 void LatticeIntegrator::integrate()
 {
+	constexpr long nBlocks = 32; // as many as the bond engine's chunks: even shares for 1, 2, 4, ... threads
+	const long     n       = long(scene->bodies->body.size());
+	// the container sized for every body (addMaxId leaves it synced when it is), so that each body's total is read from its
+	// array inline instead of by a call per body (ForceContainer's accessors are not inline)
+	if (n > 0) scene->forces.addMaxId(Body::id_t(n - 1));
+	scene->forces.syncSizesOfContainers();
 	scene->forces.sync();
 	if (warnNoForceReset and scene->forces.lastReset < scene->iter)
 		LOG_WARN(
 		        "O.forces last reset in step " << scene->forces.lastReset << ", while the current step is " << scene->iter
 		                                       << ". Did you forget to include ForceResetter in O.engines?");
-	constexpr long nBlocks = 32; // as many as the bond engine's chunks: even shares for 1, 2, 4, ... threads
-	const long     n       = long(scene->bodies->body.size());
+	const Vector3r* force  = n > 0 ? &scene->forces.getForce(0) : nullptr;
+	const Vector3r* torque = n > 0 ? &scene->forces.getTorque(0) : nullptr;
 	Real           maxDisp = 0, dissipated = 0, kinTrans = 0, kinRot = 0, gravityWork = 0;
 	bool           other = false;
 #pragma omp parallel for schedule(static) reduction(max : maxDisp) reduction(+ : dissipated, kinTrans, kinRot, gravityWork) reduction(|| : other)
 	for (long k = 0; k < nBlocks; k++) {
 		Sums sums;
-		integrateRange(k * n / nBlocks, (k + 1) * n / nBlocks, sums);
+		integrateRange(k * n / nBlocks, (k + 1) * n / nBlocks, force, torque, sums);
 		maxDisp = math::max(maxDisp, sums.maxDisp);
 		dissipated += sums.dissipated;
 		kinTrans += sums.kinTrans;
@@ -113,9 +119,11 @@ void LatticeIntegrator::integrate()
 	}
 }
 
-// The bodies from begin to end (ids). Baseline x86-64 only, as NewtonIntegrator: a clone for x86-64-v3 is a little faster, but
-// its fused multiply-adds round otherwise and move runs whose course turns on rounding (doc/benchmarks.md).
-void LatticeIntegrator::integrateRange(long begin, long end, Sums& sums)
+// The bodies from begin to end (ids), their totals in force and torque. Compiled twice, for baseline x86-64 and x86-64-v3 (AVX2),
+// the one for the machine chosen at load time; the file is compiled without fused multiply-adds (CMakeLists.txt), which round
+// otherwise than NewtonIntegrator's baseline arithmetic and would move runs whose course turns on rounding (doc/benchmarks.md).
+[[gnu::target_clones("arch=x86-64-v3", "default"), gnu::flatten]] void
+LatticeIntegrator::integrateRange(long begin, long end, const Vector3r* force, const Vector3r* torque, Sums& sums)
 {
 	const Real  dt         = scene->dt;
 	const auto& bodies     = scene->bodies->body; // the container's vector: BodyContainer::operator[] is not inline
@@ -134,8 +142,8 @@ void LatticeIntegrator::integrateRange(long begin, long end, Sums& sums)
 #endif
 		State&          s       = *b->state;
 		const unsigned  blocked = s.blockedDOFs;
-		const Vector3r& f       = scene->forces.getForce(id);
-		const Vector3r& m       = scene->forces.getTorque(id);
+		const Vector3r& f       = force[id];
+		const Vector3r& m       = torque[id];
 		if (energy) { // NewtonIntegrator::updateEnergy, before the velocities change; summed here, added once
 			if (damped and s.isDamped)
 				sums.dissipated += (s.vel.cwiseAbs().dot((f + s.mass * gravity).cwiseAbs()) + s.angVel.cwiseAbs().dot(m.cwiseAbs())) * damping * dt;

@@ -55,6 +55,9 @@ void ParallelBondEngine::scatter(size_t nBodies)
 	// its size is enough, so that the integrator's sync() does not sum the empty per-thread buffers over every body
 	scene->forces.addMaxId(Body::id_t(nBodies) - 1);
 	scene->forces.syncSizesOfContainers();
+	// the totals' array, written inline (addForceUnsynced is a call per particle and does the same: total[id] += f)
+	Vector3r* force  = const_cast<Vector3r*>(&scene->forces.getForceUnsynced(0));
+	Vector3r* torque = const_cast<Vector3r*>(&scene->forces.getTorqueUnsynced(0));
 #pragma omp parallel for schedule(static)
 	for (long id = 0; id < long(nBodies); id++) {
 		if (scatterStart[id] == scatterStart[id + 1]) continue;
@@ -63,8 +66,8 @@ void ParallelBondEngine::scatter(size_t nBodies)
 			f += chunkForce[scatterIndex[k]];
 			t += chunkTorque[scatterIndex[k]];
 		}
-		scene->forces.addForceUnsynced(id, f);
-		scene->forces.addTorqueUnsynced(id, t);
+		force[id] += f;
+		torque[id] += t;
 	}
 }
 

@@ -1,0 +1,84 @@
+"""Where the main job's step goes: each engine's time per step on its scene, 1 and 2 threads.
+
+    scripts/yade-env yade -n -x scripts/bench_step.py [steps] [warm-up steps]
+
+Builds the main job's scene (``dcb.params("fast")``: its lattice, engines and runners), runs
+*warm-up* steps (default 2,000: the loading controller has started, no bond has broken) and then
+times *steps* steps (default 20,000) with ``O.timingEnabled``, in a child yade with 1 and one with
+2 OpenMP threads. Prints a markdown table (microseconds per step by engine, the whole step's wall
+time, the 2-thread speed-up) and writes bench_step.md and bench_step.png in the working directory.
+To compare two builds, run it from each checkout in turn, alternating: only ratios measured in
+one sitting compare (the machine is noisy).
+"""
+import json
+import os
+import subprocess
+import sys
+import time
+
+STEPS = int(sys.argv[1]) if len(sys.argv) > 1 else 20000
+WARM = int(sys.argv[2]) if len(sys.argv) > 2 else 2000
+
+
+def worker():
+    from yade import O
+    from delam import dcb
+    dcb.DCB(dcb.params("fast"))
+    O.run(WARM, True)
+    O.timingEnabled = True
+    for e in O.engines:
+        e.execTime = 0
+    t0 = time.time()
+    O.run(STEPS, True)
+    wall = time.time() - t0
+    O.timingEnabled = False
+    split = {}
+    for e in O.engines:  # engines of one class (the runners) summed
+        name = type(e).__name__
+        split[name] = split.get(name, 0.0) + e.execTime * 1e-3 / STEPS  # ns -> us per step
+    out = dict(threads=O.numThreads, particles=len(O.bodies), wall=wall / STEPS * 1e6, split=split)
+    print("BENCH " + json.dumps(out), flush=True)
+
+
+def main():
+    results = []
+    for threads in (1, 2):
+        cmd = ["yade", "-j", str(threads), "-n", "-x", sys.argv[0], str(STEPS), str(WARM)]
+        run = subprocess.run(cmd, env={**os.environ, "DELAM_BENCH_WORKER": "1"}, capture_output=True, text=True)
+        line = [ln for ln in run.stdout.splitlines() if ln.startswith("BENCH ")]
+        if run.returncode or not line:
+            sys.exit(f"bench worker with {threads} thread(s) failed:\n{run.stdout[-2000:]}\n{run.stderr[-2000:]}")
+        results.append(json.loads(line[0][6:]))
+    one, two = results
+    names = sorted(one["split"], key=lambda k: -one["split"][k])
+    lines = [f"Main job's scene ({one['particles']} particles), {STEPS} steps after {WARM}, us per step\n",
+             "| engine | 1 thread | 2 threads | speed-up |", "|---|---|---|---|"]
+    for k in names:
+        a, b = one["split"][k], two["split"].get(k, 0.0)
+        lines.append(f"| {k} | {a:.1f} | {b:.1f} | {a / b if b else float('nan'):.2f}x |")
+    lines.append(f"| whole step (wall) | {one['wall']:.1f} | {two['wall']:.1f} | {one['wall'] / two['wall']:.2f}x |")
+    text = "\n".join(lines) + "\n"
+    print("\n" + text)
+    with open("bench_step.md", "w") as f:
+        f.write(text)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    shown = [k for k in names if one["split"][k] >= 0.01 * one["wall"]]
+    fig, ax = plt.subplots(figsize=(7.5, 3))
+    y = np.arange(len(shown))
+    ax.barh(y - 0.2, [one["split"][k] for k in shown], 0.4, label="1 thread")
+    ax.barh(y + 0.2, [two["split"].get(k, 0.0) for k in shown], 0.4, label="2 threads")
+    ax.set_yticks(y, shown)
+    ax.set_xlabel("us per step")
+    ax.set_title(f"Main job's step by engine (whole step {one['wall']:.0f} / {two['wall']:.0f} us)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig("bench_step.png", dpi=120)
+
+
+if os.environ.get("DELAM_BENCH_WORKER"):
+    worker()
+else:
+    main()
