@@ -16,13 +16,12 @@ table of the whole step's cost per bond (ns; with 1 thread also in the process's
 a shared machine inflates less), the ratio to CohesionMoment and the 2-thread efficiency, and the engine's time split (``yade.timing``); writes bench_law.csv and
 bench_law.png in the working directory.
 """
-import json
-import os
-import subprocess
 import sys
 
 import numpy as np
 from yade import O, utils
+
+from delam import bench
 
 STEPS = int(sys.argv[1]) if len(sys.argv) > 1 else 200
 VARIANTS = ("CohesionMoment", "law functor", "ParallelBondEngine")
@@ -92,19 +91,11 @@ def worker():
     out["split"] = engine_split()
     cohesion_moment(test, pairs)
     out["CohesionMoment"] = timed()
-    print("BENCH " + json.dumps(out), flush=True)
+    bench.hand_back(out)
 
 
 def main():
-    results = []
-    for threads in (1, 2):
-        cmd = ["yade", "-j", str(threads), "-n", "-x", sys.argv[0], str(STEPS)]
-        run = subprocess.run(cmd, env={**os.environ, "DELAM_BENCH_WORKER": "1"}, capture_output=True, text=True)
-        line = [ln for ln in run.stdout.splitlines() if ln.startswith("BENCH ")]
-        if run.returncode or not line:
-            sys.exit(f"bench worker with {threads} thread(s) failed:\n{run.stdout[-2000:]}\n{run.stderr[-2000:]}")
-        results.append(json.loads(line[0][6:]))
-    one, two = results
+    one, two = bench.in_children([str(STEPS)])
     n = one["bonds"]
     print(f"\nPaper DCB lattice: {one['particles']} particles, {n} bonds, {STEPS} steps, whole step per bond\n")
     print("| bonds computed by | 1 thread: ns/bond/step | 1 thread, CPU time | vs CohesionMoment | 2 threads: "
@@ -124,22 +115,11 @@ def main():
                header="ns_per_bond_1thread,ns_per_bond_2threads,ratio_1thread,ratio_2threads,efficiency_2threads,"
                       "cpu_ns_per_bond_1thread"
                       "  (rows: " + "; ".join(VARIANTS) + ")")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7.5, 3))
-    y = np.arange(len(VARIANTS))
-    ax.barh(y - 0.2, [r[0] for r in rows], 0.4, label="1 thread")
-    ax.barh(y + 0.2, [r[1] for r in rows], 0.4, label="2 threads")
-    ax.set_yticks(y, VARIANTS)
-    ax.set_xlabel("whole step per bond (ns)")
-    ax.set_title(f"Paper DCB lattice, {n} bonds")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig("bench_law.png", dpi=120)
+    bench.bar_plot("bench_law.png", VARIANTS, [r[0] for r in rows], [r[1] for r in rows],
+                   "whole step per bond (ns)", f"Paper DCB lattice, {n} bonds")
 
 
-if os.environ.get("DELAM_BENCH_WORKER"):
+if bench.is_child():
     worker()
 else:
     main()

@@ -10,11 +10,10 @@ time, the 2-thread speed-up) and writes bench_step.md and bench_step.png in the 
 To compare two builds, run it from each checkout in turn, alternating: only ratios measured in
 one sitting compare (the machine is noisy).
 """
-import json
-import os
-import subprocess
 import sys
 import time
+
+from delam import bench
 
 STEPS = int(sys.argv[1]) if len(sys.argv) > 1 else 20000
 WARM = int(sys.argv[2]) if len(sys.argv) > 2 else 2000
@@ -37,19 +36,11 @@ def worker():
         name = type(e).__name__
         split[name] = split.get(name, 0.0) + e.execTime * 1e-3 / STEPS  # ns -> us per step
     out = dict(threads=O.numThreads, particles=len(O.bodies), wall=wall / STEPS * 1e6, split=split)
-    print("BENCH " + json.dumps(out), flush=True)
+    bench.hand_back(out)
 
 
 def main():
-    results = []
-    for threads in (1, 2):
-        cmd = ["yade", "-j", str(threads), "-n", "-x", sys.argv[0], str(STEPS), str(WARM)]
-        run = subprocess.run(cmd, env={**os.environ, "DELAM_BENCH_WORKER": "1"}, capture_output=True, text=True)
-        line = [ln for ln in run.stdout.splitlines() if ln.startswith("BENCH ")]
-        if run.returncode or not line:
-            sys.exit(f"bench worker with {threads} thread(s) failed:\n{run.stdout[-2000:]}\n{run.stderr[-2000:]}")
-        results.append(json.loads(line[0][6:]))
-    one, two = results
+    one, two = bench.in_children([str(STEPS), str(WARM)])
     names = sorted(one["split"], key=lambda k: -one["split"][k])
     lines = [f"Main job's scene ({one['particles']} particles), {STEPS} steps after {WARM}, us per step\n",
              "| engine | 1 thread | 2 threads | speed-up |", "|---|---|---|---|"]
@@ -61,24 +52,13 @@ def main():
     print("\n" + text)
     with open("bench_step.md", "w") as f:
         f.write(text)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
     shown = [k for k in names if one["split"][k] >= 0.01 * one["wall"]]
-    fig, ax = plt.subplots(figsize=(7.5, 3))
-    y = np.arange(len(shown))
-    ax.barh(y - 0.2, [one["split"][k] for k in shown], 0.4, label="1 thread")
-    ax.barh(y + 0.2, [two["split"].get(k, 0.0) for k in shown], 0.4, label="2 threads")
-    ax.set_yticks(y, shown)
-    ax.set_xlabel("us per step")
-    ax.set_title(f"Main job's step by engine (whole step {one['wall']:.0f} / {two['wall']:.0f} us)")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig("bench_step.png", dpi=120)
+    bench.bar_plot("bench_step.png", shown, [one["split"][k] for k in shown],
+                   [two["split"].get(k, 0.0) for k in shown], "us per step",
+                   f"Main job's step by engine (whole step {one['wall']:.0f} / {two['wall']:.0f} us)")
 
 
-if os.environ.get("DELAM_BENCH_WORKER"):
+if bench.is_child():
     worker()
 else:
     main()
