@@ -2,7 +2,8 @@
 
     scripts/yade-env yade -n -x scripts/bench_step.py [steps] [warm-up steps]
 
-Builds the main job's scene (``dcb.params("fast")``: its lattice, engines and runners), runs
+Builds the main job's scene (``dcb.params("fast")``: its lattice, engines and the runners that
+``runner.attach`` gives a run: recorder, loading controller, quasi-static check), runs
 *warm-up* steps (default 2,000: the loading controller has started, no bond has broken) and then
 times *steps* steps (default 20,000) with ``O.timingEnabled``, in a child yade with 1 and one with
 2 OpenMP threads. Prints a markdown table (microseconds per step by engine, the whole step's wall
@@ -21,8 +22,8 @@ WARM = int(sys.argv[2]) if len(sys.argv) > 2 else 2000
 
 def worker():
     from yade import O
-    from delam import dcb
-    dcb.DCB(dcb.params("fast"))
+    from delam import dcb, runner
+    runner.attach(dcb.DCB(dcb.params("fast")), "bench_step_run", quiet=True, checkpoint=0)  # its runners
     O.run(WARM, True)
     O.timingEnabled = True
     for e in O.engines:
