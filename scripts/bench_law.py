@@ -70,14 +70,10 @@ def timed():
 
 
 def engine_split():
-    """Share of the step [%] per engine, from yade.timing."""
-    O.timingEnabled = True
-    for e in O.engines:
-        e.execTime = 0
-    O.run(STEPS // 2 or 1, True)
-    total = sum(e.execTime for e in O.engines) or 1
-    O.timingEnabled = False
-    return {type(e).__name__: 100.0 * e.execTime / total for e in O.engines}
+    """Share of the step [%] per engine class, from yade.timing (``bench.engine_times``)."""
+    times, _ = bench.engine_times(STEPS // 2 or 1)
+    total = sum(times.values()) or 1
+    return {name: 100.0 * t / total for name, t in times.items()}
 
 
 def worker():

@@ -12,7 +12,6 @@ To compare two builds, run it from each checkout in turn, alternating: only rati
 one sitting compare (the machine is noisy).
 """
 import sys
-import time
 
 from delam import bench
 
@@ -25,18 +24,10 @@ def worker():
     from delam import dcb, runner
     runner.attach(dcb.DCB(dcb.params("fast")), "bench_step_run", quiet=True, checkpoint=0)  # its runners
     O.run(WARM, True)
-    O.timingEnabled = True
-    for e in O.engines:
-        e.execTime = 0
-    t0 = time.time()
-    O.run(STEPS, True)
-    wall = time.time() - t0
-    O.timingEnabled = False
-    split = {}
-    for e in O.engines:  # engines of one class (the runners) summed
-        name = type(e).__name__
-        split[name] = split.get(name, 0.0) + e.execTime * 1e-3 / STEPS  # ns -> us per step
-    out = dict(threads=O.numThreads, particles=len(O.bodies), wall=wall / STEPS * 1e6, split=split)
+    if O.iter < WARM:
+        raise RuntimeError(f"warm-up steps: the main job reached its target at step {O.iter}, before {WARM}")
+    split, wall = bench.engine_times(STEPS)
+    out = dict(threads=O.numThreads, particles=len(O.bodies), wall=wall, split=split)
     bench.hand_back(out)
 
 

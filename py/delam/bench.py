@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 _CHILD = "DELAM_BENCH_WORKER"
 _TAG = "BENCH "
@@ -34,6 +35,29 @@ def in_children(args, threads=(1, 2)):
             sys.exit(f"bench child with {n} thread(s) failed:\n{run.stdout[-2000:]}\n{run.stderr[-2000:]}")
         results.append(json.loads(line[0][len(_TAG):]))
     return results
+
+
+def engine_times(steps):
+    """Run *steps* steps of the current scene with ``O.timingEnabled`` and return (each engine
+    class's time per step [us], engines of one class summed; the whole step's wall time [us]).
+    Raises RuntimeError if the scene stopped before *steps* steps (a run that reached its target
+    pauses itself): its times would not be of those steps."""
+    from yade import O
+    start = O.iter
+    O.timingEnabled = True
+    for e in O.engines:
+        e.execTime = 0
+    t0 = time.perf_counter()
+    O.run(steps, True)
+    wall = time.perf_counter() - t0
+    O.timingEnabled = False
+    if O.iter - start != steps:
+        raise RuntimeError(f"steps: the scene ran {O.iter - start} of the {steps} steps asked for (it stopped at "
+                           f"step {O.iter}); ask for fewer")
+    times = {}
+    for e in O.engines:
+        times[type(e).__name__] = times.get(type(e).__name__, 0.0) + e.execTime * 1e-3 / steps  # ns -> us
+    return times, wall / steps * 1e6
 
 
 def bar_plot(path, labels, one, two, xlabel, title):
