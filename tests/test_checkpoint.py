@@ -1,15 +1,17 @@
 """Long runs survive: a run resumed from its checkpoint gives the same curve and the same breaks
-as one that was never stopped, and SIGINT/SIGTERM stop a run with its outputs written."""
+as one that was never stopped, and SIGINT/SIGTERM stop a run with its outputs written; a run
+tells where its wall time went."""
 import json
 import os
 import signal
 import threading
+import time
 
 import numpy as np
 import pytest
 from yade import O
 
-from delam import breaks, dcb, mmb, report, runner
+from delam import breaks, dcb, engines, mmb, report, runner
 
 #: A short one-bond DCB slice of 2 layers whose crack grows within the run (about 40,000 steps).
 SMALL = dict(length=0.06, a0=0.02, model="one-bond", layers=2, model_width=2 * 0.81e-3, rate=1.0,
@@ -170,4 +172,27 @@ def test_a_finished_run_leaves_no_checkpoint(tmp_path, monkeypatch):
     assert s["steps"] == O.iter
     peak = report.averaged(table[:, 1], report.ring_period(table)).max()
     assert s["peak_load"] == pytest.approx(peak, rel=1e-8)  # the CSV has 9 digits
+    # and where its wall time went: every save counted, the steps the rest (test_control: the checks)
+    parts = s["wall_parts"]
+    assert parts["calls"]["checkpoints"] == len(saves)
+    assert parts["steps_run"] == O.iter
+    assert 0 < parts["steps"] < s["wall"] - parts["build"]
+    assert parts["recorder"] > 0
+    assert f"steps {parts['steps']:.1f} s at " in report.summary_line(s)
+
+
+def test_a_part_timed_inside_another_counts_as_its_own():
+    """``engines.timed``: a block's wall time less the blocks timed inside it, which count under
+    their own names (a check made in the recorder's call is the check's, not the recorder's)."""
+    engines.reset_wall()
+    with engines.timed("outer"):
+        time.sleep(0.05)
+        with engines.timed("inner"):
+            time.sleep(0.1)
+        with engines.timed("inner"):
+            time.sleep(0.1)
+    wall, calls = engines.wall_parts()
+    assert wall["outer"] == pytest.approx(0.05, abs=0.03)
+    assert wall["inner"] == pytest.approx(0.2, abs=0.03)
+    assert calls == dict(outer=1, inner=2)
 

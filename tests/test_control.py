@@ -30,6 +30,10 @@ def test_controlled_run_meets_its_tolerance_and_measures_its_coefficient(tmp_pat
     the start rate before the crack front neared failure and fell after."""
     test, table, s, rows = _run(tmp_path, "c", tolerance=0.05, rate=0.1)
     assert s["controlled"] and s["quasi_static_checks"] >= 4
+    # its summary's wall parts count every check (the hold's too) and every update of omega
+    calls = s["wall_parts"]["calls"]
+    assert calls["checks"] >= s["quasi_static_checks"] + s["hold_checks"]
+    assert calls["loading frequency"] >= 1 and s["wall_parts"]["checks"] > 0
     checks = np.loadtxt(tmp_path / "c-quasistatic.csv", delimiter=",", skiprows=1, ndmin=2)[:, -1]
     assert np.median(np.abs(checks[1:])) < 0.05
     static = quasistatic.crack_growth(dcb.DCB(test.p), breaks=60, until=test.p.target)

@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.sparse import coo_matrix
 from yade import O
 
 from delam import dcb, els, enf, quasistatic, report, runner, statics
@@ -155,6 +156,42 @@ def test_the_break_sequence_on_one_factorisation_is_that_of_direct_solves(make, 
     assert np.array_equal(updated[:, 2:4], direct[:, 2:4])  # the bond broken (its x, whether primary)
     np.testing.assert_allclose(updated[:, :2], direct[:, :2], rtol=1e-7)
     assert made[0].factorisations <= 10
+
+
+def _spring_chain(n, spread, cut, seed=1):
+    """Stiffness matrix of a chain of n DOFs with springs to the next and the next but one, their
+    stiffnesses spread log-uniformly over 10^+-*spread*, with every fifth of the first *cut*
+    next-but-one springs removed."""
+    rng = np.random.default_rng(seed)
+    pairs = [(i, i + step) for step in (1, 2) for i in range(n - step)]
+    k = 10 ** rng.uniform(-spread, spread, len(pairs))
+    second = [m for m, (i, j) in enumerate(pairs) if j - i == 2]
+    keep = np.ones(len(pairs), bool)
+    keep[second[:5 * cut:5]] = False
+    i, j = np.array(pairs).T[:, keep]
+    k = k[keep]
+    return coo_matrix((np.r_[k, k, -k, -k], (np.r_[i, j, i, j], np.r_[i, j, j, i])), shape=(n, n)).tocsr()
+
+
+def test_the_identity_is_held_to_what_a_direct_solve_attains():
+    """On a lattice whose direct solve's own residual lies above ``UpdatedSolver``'s *rtol* (a
+    wide one; here a chain whose springs span eight decades) a sequence of low-rank changes still
+    runs on one factorisation, its solutions those of direct solves to the conditioning's
+    rounding: the identity is held to the direct solve's residual, not to an *rtol* no solution
+    reaches (which refactorised at every change)."""
+    n = 400
+    held = np.zeros(n, bool)
+    held[[0, n - 1]] = True
+    u0 = np.zeros(n)
+    u0[-1] = 1.0
+    solver = statics.UpdatedSolver(held, rtol=1e-12)
+    for cut in range(40):
+        k = _spring_chain(n, 4, cut)
+        u = solver.solve(k, u0.copy())
+        direct = statics.solve(k, held, u0.copy())
+        np.testing.assert_allclose(u, direct, rtol=0, atol=1e-6 * np.abs(direct).max())
+    assert solver.attainable > 1e-12  # the case: above rtol
+    assert solver.factorisations == 1
 
 
 def test_a_check_due_at_the_target_does_not_wait():

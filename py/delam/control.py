@@ -63,6 +63,8 @@ import math
 import numpy as np
 from yade import O
 
+from delam import engines
+
 #: The load's distance from quasi-static per unit epsilon used until the run has measured its own
 #: (``LoadingController.calibrate``): about the ratio that the main job measures at its peak and
 #: after (its checks: 3.7 to 7.7, doc/results.md), and raised by the run where it finds more.
@@ -153,6 +155,11 @@ class LoadingController:
         rotations from their reference state, ``State.displ`` and ``State.rot``, storing
         U = P delta / 2 / scale): the statics of a broken lattice leave the DOFs that lost their
         bonds undetermined, the run does not."""
+        with engines.timed("loading frequency"):
+            return self._omega_now()
+
+    def _omega_now(self):
+        """``_frequency``, untimed."""
         from delam import quasistatic
         t = self.test
         strain = 0.5 * t.load() * t.displacement() / t.scale

@@ -11,8 +11,12 @@ engine list a user wrote by hand).
 
 PyRunner commands are strings that YADE runs in its ``__main__`` namespace. ``runner`` gives
 each one a name in a registry of this module and a command that calls that name, so that a
-scene's methods are called without putting objects into ``builtins``.
+scene's methods are called without putting objects into ``builtins``. ``call`` times each
+callable (``timed``), so that a run can tell where its wall time went (``wall_parts``).
 """
+
+import contextlib
+import time
 
 from yade import O
 from yade.wrapper import (ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom6D,
@@ -22,6 +26,40 @@ from yade.wrapper import (ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ig2_Sphere_Sp
 
 #: Callables of the PyRunners made by ``runner``, by label.
 _CALLBACKS = {}
+
+#: Wall time [s] of each part of a run timed by ``timed`` since ``reset_wall``, by name, less the
+#: parts timed inside it (a check inside the recorder's call counts as the check's).
+WALL = {}
+#: How many times each part was timed since ``reset_wall`` [-].
+CALLS = {}
+_inner = []  # per open ``timed`` block: the wall time of the blocks timed inside it so far [s]
+
+
+@contextlib.contextmanager
+def timed(name):
+    """Add the wall time of the ``with`` block to ``WALL[name]`` (and one to ``CALLS[name]``),
+    less the time of the blocks timed inside it, which count under their own names."""
+    t0 = time.perf_counter()
+    _inner.append(0.0)
+    try:
+        yield
+    finally:
+        total = time.perf_counter() - t0
+        WALL[name] = WALL.get(name, 0.0) + total - _inner.pop()
+        CALLS[name] = CALLS.get(name, 0) + 1
+        if _inner:
+            _inner[-1] += total
+
+
+def reset_wall():
+    """Start ``WALL`` and ``CALLS`` afresh (at a run's start)."""
+    WALL.clear()
+    CALLS.clear()
+
+
+def wall_parts():
+    """(``WALL``, ``CALLS``) as copies: the parts a run timed since ``reset_wall``."""
+    return dict(WALL), dict(CALLS)
 
 
 def bond_loop(bond_role=None, moments=False, record_breaks=False):
@@ -64,8 +102,10 @@ def runner(func, period, label, real_period=None):
 
 
 def call(label):
-    """Call the registered callable of the PyRunner *label* (the command ``runner`` writes)."""
-    _CALLBACKS[label]()
+    """Call the registered callable of the PyRunner *label* (the command ``runner`` writes), timed
+    under its label (``timed``)."""
+    with timed(label):
+        _CALLBACKS[label]()
 
 
 def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), roles=(), controllers=()):

@@ -217,6 +217,13 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     resolve the tip lets a brittle bond release more than it held (the lattice's snap): eta < 1,
     tending to 1 as the lattice is refined. Raises ValueError if the crack does not advance that
     far."""
+    from delam import engines
+    with engines.timed("tip share"):
+        return _tip_energy_share(test, cells, skip)
+
+
+def _tip_energy_share(test, cells, skip):
+    """``tip_energy_share``, untimed."""
     _, arr = statics.interface_bonds()
     primary = arr["primary"]
     area = crack_area_per_primary(test, arr)

@@ -246,9 +246,32 @@ def summary_line(s):
     return (f"{s.get('name', 'DCB')} summary: peak {s['peak_load']:.2f} N at {s['peak_displacement']:.2f} mm "
             f"(CBT: {100 * s['peak_load_error']:+.1f}% load, {100 * s['peak_displacement_error']:+.1f}% displacement), "
             f"initial stiffness {s['stiffness']:.2f} N/mm ({100 * s['stiffness_error']:+.1f}%), "
-            f"propagation RMS {rms}, wall {s['wall']:.0f} s, {s['steps']} steps, "
+            f"propagation RMS {rms}, wall {s['wall']:.0f} s{wall_text(s)}, {s['steps']} steps, "
             f"{s['particles']} particles, {s['bonds']} bonds" + ring_text(s) + tip_text(s.get("tip_share", 1.0))
             + start_text(s) + control_text(s) + quasi_static_text(s) + start_warning(s))
+
+
+def _seconds(t):
+    return f"{t:.0f} s" if t >= 10 else f"{t:.1f} s"
+
+
+def wall_text(s):
+    """Where the wall time went (``delam.runner.wall_parts``), for the summary line: the build, the
+    steps (and per step), then the timed parts, largest first, with how many checks and updates
+    of the loading frequency; empty where the summary has no parts."""
+    parts = s.get("wall_parts")
+    if not parts:
+        return ""
+    calls = parts.get("calls", {})
+    steps = parts.get("steps_run", 0)
+    tip = parts.get("tip share", 0.0)
+    items = [f"build {_seconds(parts['build'])}" + (f" (tip share {_seconds(tip)})" if tip else ""),
+             f"steps {_seconds(parts['steps'])}" + (f" at {1e3 * parts['steps'] / steps:.3g} ms" if steps else "")]
+    timed = sorted(((k, v) for k, v in parts.items() if k not in ("build", "tip share", "steps", "steps_run", "calls")),
+                   key=lambda kv: -kv[1])
+    items += [f"{k} {_seconds(v)}" + (f" ({calls[k]})" if k in ("checks", "loading frequency") and k in calls else "")
+              for k, v in timed]
+    return " [" + ", ".join(items) + "]"
 
 
 def ring_text(s):

@@ -251,7 +251,8 @@ class QuasiStaticCheck:
                 return dict(distance=math.nan, failure_index=math.nan)
             load = self.averaged_load(window)
         span = rows[-1][0] - rows[-window][0] if len(rows) >= window > 0 else 0.0  # displacement averaged over [mm]
-        return quasistatic.distance(self.test, load, span)
+        with engines.timed("checks"):
+            return quasistatic.distance(self.test, load, span)
 
     def state(self):
         """What a checkpoint keeps."""
@@ -463,6 +464,7 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
     process exits with status 128 + the signal's number; a run that reaches its target deletes
     its checkpoint."""
     t0 = time.time()
+    engines.reset_wall()
     # resuming: the scene file holds the bonds' energies, the tip share need not be measured again
     test = test_class(p, Checkpoint.saved_tip_share(prefix) if resume else None)
     rec, check, controller, ckpt = attach(test, prefix, quiet, checkpoint)
@@ -476,6 +478,8 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
                  if controller else f"{test.steps:.3g} steps")
         print(f"{test.name}: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
               f"{steps} to {p.target * 1e3:g} mm", flush=True)
+    built, first, tip = time.time() - t0, O.iter, engines.WALL.get("tip share", 0.0)
+    engines.reset_wall()
     try:
         run(rec)
     except Interrupted as stop:
@@ -486,12 +490,32 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
               flush=True)
         raise SystemExit(128 + stop.signum)
     wall = time.time() - t0
+    parts = wall_parts(built, tip, wall - built, O.iter - first)
     table = write_outputs(test, rec, prefix, check, controller)
     ckpt.remove()  # finished: nothing to resume
-    summary = dict(report.summary(test, table, wall, O.iter), **check.summary())
+    summary = dict(report.summary(test, table, wall, O.iter), wall_parts=parts, **check.summary())
     summary.update(controller.summary() if controller else dict(controlled=False))
     write_summary(summary, prefix + "-summary.json")
     return test, table, summary
+
+
+#: The names ``wall_parts`` gives the parts ``engines.timed`` measures (PyRunner labels and others).
+PART_NAMES = {"delamRecorder": "recorder", "delamLoadingController": "controller", "delamCheckpoint": "checkpoints",
+              "delamVTK": "VTK", "delamSlowDown": "slow-down"}
+
+
+def wall_parts(built, tip, running, steps):
+    """Where a run's wall time went, as a dict of seconds: ``build`` (*built*: the lattice, its tip
+    share, the engines), ``tip share`` (*tip*: its break sequence, part of the build; 0 on a
+    resume), ``steps`` (of the *running* time, what the engines took: the rest after
+    the timed parts), ``steps_run`` (*steps* in this process) and the parts ``engines.timed``
+    measured since the run's start (``checks``: the quasi-static checks, the hold's included;
+    ``loading frequency``: the controller's updates of omega; each PyRunner under ``PART_NAMES``),
+    with ``calls`` (how many of each)."""
+    wall, calls = engines.wall_parts()
+    named = {PART_NAMES.get(k, k): v for k, v in wall.items()}
+    return dict(build=built, **{"tip share": tip}, steps=running - sum(wall.values()), steps_run=steps, **named,
+                calls={PART_NAMES.get(k, k): v for k, v in calls.items()})
 
 
 def write_summary(summary, path):

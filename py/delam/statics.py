@@ -243,6 +243,10 @@ def _reduction(held, mechanism, n_dof):
                       shape=(n_dof, n + 1)).tocsr()
 
 
+#: How far above the residual of a direct solve on its factorisation (``UpdatedSolver.attainable``)
+#: a solution by the identity may end [-]: within a digit of it.
+ATTAINABLE = 10.0
+
 #: Memory the dense columns Z of ``UpdatedSolver`` may take [bytes]: a few hundred DOFs of a
 #: 100,000-DOF lattice, so that a break sequence refactorises every few dozen breaks.
 Z_BYTES = 1e9
@@ -261,9 +265,12 @@ class UpdatedSolver:
     bending), and the identity loses digits a direct solve keeps. So the unknowns are scaled by
     the diagonal of A0 (each diagonal entry 1), and the solution refined (x += the identity applied
     to r - A x) until its residual |r - A x| / |r| (maximum norms, scaled unknowns) is below
-    *rtol*, at most *refinements* times (a direct solve's is near the machine's epsilon; the norm
-    of x is not in it, so a near-mechanism's mode in x cannot hide it). K becomes the new K0 (a
-    direct solve, refactorised) when that fails (a K near a mechanism), when S grows past
+    *rtol* or below ``ATTAINABLE`` times the residual of the direct solve on K0's factorisation (``attainable``), at
+    most *refinements* times (the norm of x is not in it, so a near-mechanism's mode in x cannot
+    hide it). A direct solve's residual is near the machine's epsilon on a small lattice; on a
+    wide one (more DOFs, a wider spread of stiffness) it lies above *rtol*, which alone would then
+    reject every identity as no direct solve could pass it either. K becomes the new
+    K0 (a direct solve, refactorised) when that fails (a K near a mechanism), when S grows past
     *max_rank* DOFs or the dense Z past ``Z_BYTES``. The columns of Z are kept in one array in the
     order their DOFs first changed, and S is taken in that order (a DOF whose change has gone, its
     rows of D zero, stays in it), so that the identity reads Z as a view, without copying it. The
@@ -277,6 +284,7 @@ class UpdatedSolver:
         self.scaled = False
         self.factorisations = 0  # how many times a K0 was factorised [-]
         self.residual = math.nan  # |r - A x| / |r| of the last solution by the identity [-]
+        self.attainable = 0.0  # |r - A x| / |r| of the direct solve on the last factorisation [-]
 
     def _rebase(self, k):
         self.k0 = k.tocsr(copy=True)
@@ -306,7 +314,9 @@ class UpdatedSolver:
             except RuntimeError:  # singular: solved directly, as it gives it (nan), and the next K starts afresh
                 self.k0 = None
                 return solve(k, self.held, u, f, self.mechanism)
-            x = self.lu.solve(self.t.T @ load)
+            rhs = self.t.T @ load
+            x = self.lu.solve(rhs)
+            self.attainable = self._residual(k, rhs, x)[0]
         u[:] = u_p + self.t @ x
         return u
 
@@ -341,17 +351,21 @@ class UpdatedSolver:
                 return y - z @ lu_solve(capacitance, d @ (qt @ y), check_finite=False)
         else:
             apply = self.lu.solve
-        scale = np.abs(rhs).max()
         x = apply(rhs)
         for _ in range(self.refinements + 1):
             if not np.all(np.isfinite(x)):
                 return None
-            res = rhs - self.t.T @ (k @ (self.t @ x))
-            self.residual = np.abs(res).max() / scale if scale else 0.0
-            if self.residual <= self.rtol:
+            self.residual, res = self._residual(k, rhs, x)
+            if self.residual <= max(self.rtol, ATTAINABLE * self.attainable):
                 return x
             x = x + apply(res)
         return None
+
+    def _residual(self, k, rhs, x):
+        """(|rhs - A x| / |rhs| in maximum norms, rhs - A x), in the scaled unknowns."""
+        res = rhs - self.t.T @ (k @ (self.t @ x))
+        scale = np.abs(rhs).max()
+        return (np.abs(res).max() / scale if scale else 0.0), res
 
 
 def _hold(n_dof, fixed):
