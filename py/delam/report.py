@@ -252,6 +252,7 @@ def summary_line(s):
 
 
 def _seconds(t):
+    """*t* [s] for a summary line: whole seconds from 10 s, tenths below."""
     return f"{t:.0f} s" if t >= 10 else f"{t:.1f} s"
 
 
