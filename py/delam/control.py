@@ -148,6 +148,7 @@ class LoadingController:
         near = min(at) * 1e-3  # m
         return omega, 0, max(self.free * omega * near, t.rate) if math.isfinite(near) else t.rate
 
+    @engines.timed("loading frequency")
     def _frequency(self):
         """omega now [rad/s]: before the load line has moved, the Rayleigh frequency of the static
         loading mode (one static solution, ``delam.quasistatic.loading_frequency``); after, the
@@ -155,11 +156,6 @@ class LoadingController:
         rotations from their reference state, ``State.displ`` and ``State.rot``, storing
         U = P delta / 2 / scale): the statics of a broken lattice leave the DOFs that lost their
         bonds undetermined, the run does not."""
-        with engines.timed("loading frequency"):
-            return self._omega_now()
-
-    def _omega_now(self):
-        """``_frequency``, untimed."""
         from delam import quasistatic
         t = self.test
         strain = 0.5 * t.load() * t.displacement() / t.scale

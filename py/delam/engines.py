@@ -32,23 +32,32 @@ _CALLBACKS = {}
 WALL = {}
 #: How many times each part was timed since ``reset_wall`` [-].
 CALLS = {}
-_inner = []  # per open ``timed`` block: the wall time of the blocks timed inside it so far [s]
+_inner = []  # per open ``timed`` block: [its start (perf_counter) [s], the blocks timed inside it so far [s]]
 
 
-@contextlib.contextmanager
-def timed(name):
-    """Add the wall time of the ``with`` block to ``WALL[name]`` (and one to ``CALLS[name]``),
-    less the time of the blocks timed inside it, which count under their own names."""
-    t0 = time.perf_counter()
-    _inner.append(0.0)
-    try:
-        yield
-    finally:
+class timed(contextlib.ContextDecorator):
+    """Add the wall time of a ``with`` block (or of each call of a function it decorates) to
+    ``WALL[name]`` (and one to ``CALLS[name]``), less the time of the blocks timed inside it,
+    which count under their own names. A class, not a generator: ``call`` runs it around every
+    PyRunner's call, some of them every step (an MMB's lever)."""
+
+    __slots__ = ("name",)
+
+    def __init__(self, name):
+        self.name = name
+
+    def __enter__(self):
+        _inner.append([time.perf_counter(), 0.0])
+        return self
+
+    def __exit__(self, *exc):
+        t0, inside = _inner.pop()
         total = time.perf_counter() - t0
-        WALL[name] = WALL.get(name, 0.0) + total - _inner.pop()
-        CALLS[name] = CALLS.get(name, 0) + 1
+        WALL[self.name] = WALL.get(self.name, 0.0) + total - inside
+        CALLS[self.name] = CALLS.get(self.name, 0) + 1
         if _inner:
-            _inner[-1] += total
+            _inner[-1][1] += total
+        return False
 
 
 def reset_wall():

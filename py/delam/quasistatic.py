@@ -24,7 +24,7 @@ from types import SimpleNamespace
 import numpy as np
 from yade import O
 
-from delam import lefm, statics
+from delam import engines, lefm, statics
 
 
 def solve(test, k, contacts=()):
@@ -195,6 +195,7 @@ class TipShare:
     start: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 6)))
 
 
+@engines.timed("tip share")
 def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     """Share eta of G_c that every interface bond is given so that the lattice's critical states
     meet Griffith's balance by the lattice's own compliance, G = P^2/2 dC/dA = G_c, as a
@@ -217,13 +218,6 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     resolve the tip lets a brittle bond release more than it held (the lattice's snap): eta < 1,
     tending to 1 as the lattice is refined. Raises ValueError if the crack does not advance that
     far."""
-    from delam import engines
-    with engines.timed("tip share"):
-        return _tip_energy_share(test, cells, skip)
-
-
-def _tip_energy_share(test, cells, skip):
-    """``tip_energy_share``, untimed."""
     _, arr = statics.interface_bonds()
     primary = arr["primary"]
     area = crack_area_per_primary(test, arr)

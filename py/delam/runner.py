@@ -478,7 +478,7 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
                  if controller else f"{test.steps:.3g} steps")
         print(f"{test.name}: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
               f"{steps} to {p.target * 1e3:g} mm", flush=True)
-    built, first, tip = time.time() - t0, O.iter, engines.WALL.get("tip share", 0.0)
+    built, first, tip = time.time() - t0, O.iter, engines.wall_parts()[0].get("tip share", 0.0)
     engines.reset_wall()
     try:
         run(rec)
