@@ -191,7 +191,7 @@ def test_a_part_timed_inside_another_counts_as_its_own():
             time.sleep(0.1)
         with engines.timed("inner"):
             time.sleep(0.1)
-    wall, calls = engines.wall_parts()
+    wall, calls = engines.timed_parts()
     assert wall["outer"] == pytest.approx(0.05, abs=0.03)
     assert wall["inner"] == pytest.approx(0.2, abs=0.03)
     assert calls == dict(outer=1, inner=2)

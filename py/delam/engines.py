@@ -12,7 +12,8 @@ engine list a user wrote by hand).
 PyRunner commands are strings that YADE runs in its ``__main__`` namespace. ``runner`` gives
 each one a name in a registry of this module and a command that calls that name, so that a
 scene's methods are called without putting objects into ``builtins``. ``call`` times each
-callable (``timed``), so that a run can tell where its wall time went (``wall_parts``).
+callable (``timed``), so that a run can tell where its wall time went (``timed_parts``,
+``delam.runner.wall_parts``).
 """
 
 import contextlib
@@ -66,7 +67,7 @@ def reset_wall():
     CALLS.clear()
 
 
-def wall_parts():
+def timed_parts():
     """(``WALL``, ``CALLS``) as copies: the parts a run timed since ``reset_wall``."""
     return dict(WALL), dict(CALLS)
 

@@ -478,7 +478,7 @@ def run_test(p, test_class, prefix, quiet=False, checkpoint=300.0, resume=False)
                  if controller else f"{test.steps:.3g} steps")
         print(f"{test.name}: {test.lam.n_particles} particles, {test.lam.n_bonds} bonds, dt = {O.dt:.3g} s, "
               f"{steps} to {p.target * 1e3:g} mm", flush=True)
-    built, first, tip = time.time() - t0, O.iter, engines.wall_parts()[0].get("tip share", 0.0)
+    built, first, tip = time.time() - t0, O.iter, engines.timed_parts()[0].get("tip share", 0.0)
     engines.reset_wall()
     try:
         run(rec)
@@ -512,7 +512,7 @@ def wall_parts(built, tip, running, steps):
     measured since the run's start (``checks``: the quasi-static checks, the hold's included;
     ``loading frequency``: the controller's updates of omega; each PyRunner under ``PART_NAMES``),
     with ``calls`` (how many of each)."""
-    wall, calls = engines.wall_parts()
+    wall, calls = engines.timed_parts()
     named = {PART_NAMES.get(k, k): v for k, v in wall.items()}
     return dict(build=built, **{"tip share": tip}, steps=running - sum(wall.values()), steps_run=steps, **named,
                 calls={PART_NAMES.get(k, k): v for k, v in calls.items()})

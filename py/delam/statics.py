@@ -265,12 +265,13 @@ class UpdatedSolver:
     bending), and the identity loses digits a direct solve keeps. So the unknowns are scaled by
     the diagonal of A0 (each diagonal entry 1), and the solution refined (x += the identity applied
     to r - A x) until its residual |r - A x| / |r| (maximum norms, scaled unknowns) is below
-    *rtol* or below ``ATTAINABLE`` times the residual of the direct solve on K0's factorisation (``attainable``), at
-    most *refinements* times (the norm of x is not in it, so a near-mechanism's mode in x cannot
-    hide it). A direct solve's residual is near the machine's epsilon on a small lattice; on a
-    wide one (more DOFs, a wider spread of stiffness) it lies above *rtol*, which alone would then
-    reject every identity as no direct solve could pass it either. K becomes the new
-    K0 (a direct solve, refactorised) when that fails (a K near a mechanism), when S grows past
+    *rtol* or below ``ATTAINABLE`` times the residual of the direct solve on K0's factorisation
+    (``attainable``), at most *refinements* times (the norm of x is not in it, so a
+    near-mechanism's mode in x cannot hide it). A direct solve's residual is near the machine's
+    epsilon on a small lattice; on a wide one (more DOFs, a wider spread of stiffness) it lies
+    above *rtol*, which alone would then reject every identity, as no direct solve could pass it
+    either. K becomes the new K0 (a direct solve, refactorised) when that fails (a K near a
+    mechanism), when S grows past
     *max_rank* DOFs or the dense Z past ``Z_BYTES``. The columns of Z are kept in one array in the
     order their DOFs first changed, and S is taken in that order (a DOF whose change has gone, its
     rows of D zero, stays in it), so that the identity reads Z as a view, without copying it. The
