@@ -101,6 +101,36 @@ def test_the_tip_share_of_a_long_dcb_is_that_of_its_cut_ligament(kn, monkeypatch
         assert abs(dcb.DCB(p).eta / whole - 1) > 0.03
 
 
+def _limit_path(rows):
+    """The short DCB of *rows* rows across its width, corrected: its critical states' displacement-
+    control curve (``TipShare.start``) and the primary breaks' states as the rule sees them."""
+    t = dcb.DCB(dcb.params("fast", length=0.06, a0=0.02, layers=3, model_width=rows * 1.62e-3 / 3))
+    start = t.tip.start
+    _, arr = statics.interface_bonds()
+    area = quasistatic.crack_area_per_primary(t, arr)
+    per_cell = int(round(t.d * t.p.width / area))
+    k = np.flatnonzero(start[:, 3])[per_cell:3 * per_cell + 1]  # the rule's cells
+    every = np.c_[np.arange(len(k)), start[k, 1], start[k, 0] * 1e-3 / start[k, 1]]
+    return quasistatic.displacement_control(start), start[k[0], 0], every, area, t.p.GIc
+
+
+@pytest.mark.slow
+def test_the_tip_share_makes_the_limit_the_same_at_any_model_width():
+    """On 6 rows across the width a column of the crack front breaks at once, its later bonds at
+    critical loads below the first's, which the lattice passes within the jump; the tip share
+    measures G on the states the displacement-control path reaches (``path_release_rate``). So the
+    corrected lattice's limit, the peaks of its curve after the first cell, is the 2-row slice's
+    at the same openings within 0.7% on average: the share takes out what the model's width does
+    to a break, as it takes out the spacing. G over every primary break's state instead (the rule
+    before) reads these 6 rows' corrected states more than 1.5% under G_c, and that rule's share
+    put their loads higher by half as much (P ~ G^(1/2) at a given state)."""
+    (d2, p2), start2, _, _, _ = _limit_path(2)
+    (d6, p6), start6, every, area, gc = _limit_path(6)
+    x = np.linspace(max(start2, start6), min(d2[-1], d6[-1]), 50)
+    assert np.interp(x, d6, p6).mean() / np.interp(x, d2, p2).mean() == pytest.approx(1.0, abs=0.007)
+    assert quasistatic.path_release_rate(every, area) / gc < 0.985
+
+
 @pytest.mark.parametrize("make", [_short_dcb, _short_enf], ids=["DCB", "ENF"])
 def test_the_tip_shares_break_sequence_is_the_corrected_lattices_limit(make, monkeypatch):
     """The critical states the tip share was measured on (``TipShare.start``: the sequence at

@@ -207,8 +207,13 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     (for ``TipShare.start`` only). Each primary break k is a critical state: load P_k,
     compliance C_k = delta_k / P_k, and the crack area grows by one primary bond's share of the
     interface, dA (``crack_area_per_primary``). With G the same at the critical states of the last
-    *cells* cells, dC/dA = 2 G / P^2 integrates (trapezoids) to C_m - C_s = 2 G dA sum (1/P_k^2 +
-    1/P_k+1^2) / 2: G with no model of C(a), in any test. The first *skip* cells are left out: the
+    *cells* cells, dC/dA = 2 G / P^2 integrates (``path_release_rate``) to C_m - C_s = 2 G dA sum
+    n_k (1/P_k^2 + 1/P_k+1^2) / 2: G with no model of C(a), in any test. The sum runs over the
+    states the displacement-control path reaches, n_k primary breaks apart: a primary break whose
+    critical displacement lies below an earlier one's comes within that one's jump (on a model a
+    few rows wide, a column of the front breaks at once, its later bonds at lower loads), and its
+    lower load is not on the curve the lattice follows; the window goes on past its cells until
+    two states are on the path (a crack that starts unstably, as an ENF's). The first *skip* cells are left out: the
     crack leaves the pre-crack's tip before its process zone has formed (under sliding, G at the
     first cell's breaks is below its value after: doc/results.md, "The tip-energy rule"). G_c is the criterion's at the
     mode ratio G_II / G of those primary bonds' release rates (``lefm.critical_energy``). Every
@@ -223,26 +228,38 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     area = crack_area_per_primary(test, arr)
     per_cell = test.d * test.p.width / area  # primary bonds in a length d of the interface
     first, last = int(round(skip * per_cell)), int(round((skip + cells) * per_cell))
-    load, compliance, GI, GII, rows, reach, furthest = [], [], 0.0, 0.0, [], math.inf, 0.0
+    path, GI, GII, rows, reach, furthest, front, count = [], 0.0, 0.0, [], math.inf, 0.0, 0.0, 0
     for b in break_sequence(test):
         rows.append(_critical_state(test, arr, b))
         furthest = max(furthest, b["scale"])
-        if primary[b["bond"]] and len(load) <= last:
-            load.append(b["load"])
-            compliance.append(b["scale"] * 1e-3 / b["load"])
-            if len(load) == 1:
+        if primary[b["bond"]] and (count <= last or len(path) < 2):
+            if count == 0:
                 reach = START_REACH * b["scale"]
-            if len(load) > first:
+            if count >= first and b["scale"] > front:  # not reached within an earlier primary break's jump
+                path.append((count, b["load"], b["scale"] * 1e-3 / b["load"]))
+            front = max(front, b["scale"])
+            if count >= first:
                 GI, GII = GI + rows[-1][4], GII + rows[-1][5]
-        if len(load) > last and furthest >= reach:
+            count += 1
+        if count > last and len(path) >= 2 and furthest >= reach:
             break
-    if len(load) <= last:
-        raise ValueError(f"{test.name}: the crack of the quasi-static lattice stops after {len(load)} primary "
+    if count <= last or len(path) < 2:
+        raise ValueError(f"{test.name}: the crack of the quasi-static lattice stops after {count} primary "
                          f"breaks, before the {last + 1} the tip energy share is measured over")
-    inv = 1 / np.array(load[first:]) ** 2
-    G = (compliance[-1] - compliance[first]) / (2 * area * np.sum(0.5 * (inv[1:] + inv[:-1])))
+    G = path_release_rate(np.array(path), area)
     eta = lefm.critical_energy(test.criterion(), GII / (GI + GII)) / G
     return TipShare(eta, np.array(rows) * [math.sqrt(eta), math.sqrt(eta), 1, 1, eta, eta])
+
+
+def path_release_rate(path, area):
+    """G [J/m^2] of the critical states *path* on a displacement-control path, rows (primary
+    breaks before the state, load P [N], compliance C [m/N]), each primary break adding *area*
+    [m^2] of crack: with G the same at them, dC/dA = 2 G / P^2 integrates (trapezoids over the
+    path) to C_m - C_s = 2 G sum n_k dA (1/P_k^2 + 1/P_k+1^2) / 2, n_k the primary breaks
+    between neighbours on the path."""
+    n, load, compliance = path[:, 0], path[:, 1], path[:, 2]
+    inv = 1 / load ** 2
+    return (compliance[-1] - compliance[0]) / (2 * area * np.sum(np.diff(n) * 0.5 * (inv[1:] + inv[:-1])))
 
 
 def crack_area_per_primary(test, arr):
