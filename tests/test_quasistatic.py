@@ -131,6 +131,16 @@ def test_the_tip_share_makes_the_limit_the_same_at_any_model_width():
     assert quasistatic.path_release_rate(every, area) / gc < 0.985
 
 
+def test_a_crack_that_jumps_over_the_tip_shares_cells_is_measured_to_the_next_state_on_its_path():
+    """The ENF's crack starts unstably: of the primary breaks of the window's two cells, few come
+    on the displacement-control path, and within one cell fewer than the two a release rate
+    needs. The window then goes on to the next state on the path: over one cell the share is the
+    one over the two that hold it (not an error, nor a sum over states the lattice never carries)."""
+    t = enf.ENF(enf.params("fast", tip_correction=False))
+    one, two = (quasistatic.tip_energy_share(t, cells=n).share for n in (1, 2))
+    assert 0.5 < one < 1.0 and one == pytest.approx(two, rel=1e-12)
+
+
 @pytest.mark.parametrize("make", [_short_dcb, _short_enf], ids=["DCB", "ENF"])
 def test_the_tip_shares_break_sequence_is_the_corrected_lattices_limit(make, monkeypatch):
     """The critical states the tip share was measured on (``TipShare.start``: the sequence at
