@@ -210,13 +210,14 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     *cells* cells, dC/dA = 2 G / P^2 integrates (``path_release_rate``) to C_m - C_s = 2 G dA sum
     n_k (1/P_k^2 + 1/P_k+1^2) / 2: G with no model of C(a), in any test. The sum runs over the
     states the displacement-control path reaches, n_k primary breaks apart: a primary break whose
-    critical displacement lies below an earlier one's comes within that one's jump (on a model a
-    few rows wide, a column of the front breaks at once, its later bonds at lower loads), and its
-    lower load is not on the curve the lattice follows; the window goes on past its cells until
-    two states are on the path (a crack that starts unstably, as an ENF's). The first *skip* cells are left out: the
-    crack leaves the pre-crack's tip before its process zone has formed (under sliding, G at the
-    first cell's breaks is below its value after: doc/results.md, "The tip-energy rule"). G_c is the criterion's at the
-    mode ratio G_II / G of those primary bonds' release rates (``lefm.critical_energy``). Every
+    critical displacement lies below an earlier one's comes within that one's jump (on a model six
+    rows wide or more, a column of the front breaks at once, its later bonds at lower loads), and
+    its lower load is not on the curve the lattice follows; the window goes on past its cells
+    until two states are on the path (a crack that starts unstably, as an ENF's). The first
+    *skip* cells are left out: the crack leaves the pre-crack's tip before its process zone has
+    formed (under sliding, G at the first cell's breaks is below its value after: doc/results.md,
+    "The tip-energy rule"). G_c is the criterion's at the mode ratio G_II / G of those primary
+    bonds' release rates (``lefm.critical_energy``). Every
     index is of degree 1 in the release rates, so eta G_c on every bond scales G by eta:
     eta = G_c / G, and the same sequence, in the same order, is the corrected lattice's with every
     critical load and displacement times sqrt(eta) (``TipShare.start``). A spacing that does not
