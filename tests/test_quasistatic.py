@@ -106,10 +106,8 @@ def _limit_path(rows):
     control curve (``TipShare.start``) and the primary breaks' states as the rule sees them."""
     t = dcb.DCB(dcb.params("fast", length=0.06, a0=0.02, layers=3, model_width=rows * 1.62e-3 / 3))
     start = t.tip.start
-    _, arr = statics.interface_bonds()
-    area = quasistatic.crack_area_per_primary(t, arr)
-    per_cell = int(round(t.d * t.p.width / area))
-    k = np.flatnonzero(start[:, 3])[per_cell:3 * per_cell + 1]  # the rule's cells
+    area, first, last = quasistatic.tip_window(t, statics.interface_bonds()[1])
+    k = np.flatnonzero(start[:, 3])[first:last + 1]  # the rule's cells
     every = np.c_[np.arange(len(k)), start[k, 1], start[k, 0] * 1e-3 / start[k, 1]]
     return quasistatic.displacement_control(start), start[k[0], 0], every, area, t.p.GIc
 

@@ -226,9 +226,7 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
     far."""
     _, arr = statics.interface_bonds()
     primary = arr["primary"]
-    area = crack_area_per_primary(test, arr)
-    per_cell = test.d * test.p.width / area  # primary bonds in a length d of the interface
-    first, last = int(round(skip * per_cell)), int(round((skip + cells) * per_cell))
+    area, first, last = tip_window(test, arr, cells, skip)
     path, GI, GII, rows, reach, furthest, front, count = [], 0.0, 0.0, [], math.inf, 0.0, 0.0, 0
     for b in break_sequence(test):
         rows.append(_critical_state(test, arr, b))
@@ -246,10 +244,20 @@ def tip_energy_share(test, cells=TIP_CELLS, skip=TIP_SKIP):
             break
     if count <= last or len(path) < 2:
         raise ValueError(f"{test.name}: the crack of the quasi-static lattice stops after {count} primary "
-                         f"breaks, before the {last + 1} the tip energy share is measured over")
+                         f"breaks, before the {last + 1} the tip energy share is measured over"
+                         + ("" if count <= last else " hold two states on its displacement-control path"))
     G = path_release_rate(np.array(path), area)
     eta = lefm.critical_energy(test.criterion(), GII / (GI + GII)) / G
     return TipShare(eta, np.array(rows) * [math.sqrt(eta), math.sqrt(eta), 1, 1, eta, eta])
+
+
+def tip_window(test, arr, cells=TIP_CELLS, skip=TIP_SKIP):
+    """Where ``tip_energy_share`` measures on the interface bonds *arr* (``statics.interface_bonds``):
+    (dA, the crack area one primary break adds [m^2] (``crack_area_per_primary``), the index of
+    the first and of the last primary break of its *cells* cells after *skip* [-])."""
+    area = crack_area_per_primary(test, arr)
+    per_cell = test.d * test.p.width / area  # primary bonds in a length d of the interface
+    return area, int(round(skip * per_cell)), int(round((skip + cells) * per_cell))
 
 
 def path_release_rate(path, area):
