@@ -196,6 +196,40 @@ def test_the_break_sequence_on_one_factorisation_is_that_of_direct_solves(make, 
     assert made[0].factorisations <= 10
 
 
+@pytest.mark.slow
+def test_a_wide_lattice_keeps_its_break_sequence_on_one_factorisation(monkeypatch):
+    """The tip share of the main job's lattice four rows wide (its bonds still interactions): its
+    direct solves' residuals reach 1e-15, and the identity's refined solutions do as well, but
+    measured through the unscaled product K (T x) they stalled near 1e-12 (the rounding of a
+    near-mechanism's mode, which both solutions carry) and refactorised at 41 of 117 breaks.
+    Measured on the factorised A0 they stay on one factorisation, with the bonds, loads and share
+    of direct solves."""
+    made = []
+
+    class Counted(statics.UpdatedSolver):
+        def __init__(self, *args, **kw):
+            super().__init__(*args, **kw)
+            made.append(self)
+
+    class Direct:
+        def __init__(self, held, mechanism=None):
+            self.held, self.mechanism = held, mechanism
+
+        def solve(self, k, u, f=None):
+            return statics.solve(k, self.held, u, f, self.mechanism)
+
+    tips = {}
+    for name, solver in (("updated", Counted), ("direct", Direct)):
+        monkeypatch.setattr(statics, "UpdatedSolver", solver)
+        tips[name] = dcb.DCB(dcb.params("fast", model_rows=4)).tip
+    updated, direct = tips["updated"].start, tips["direct"].start
+    assert len(updated) == len(direct) > 100
+    assert np.array_equal(updated[:, 2:4], direct[:, 2:4])  # the bond broken (its x, whether primary)
+    np.testing.assert_allclose(updated[:, :2], direct[:, :2], rtol=1e-7)
+    assert tips["updated"].share == pytest.approx(tips["direct"].share, rel=1e-7)
+    assert len(made) == 1 and made[0].factorisations <= 2
+
+
 def _spring_chain(n, spread, cut, seed=1):
     """Stiffness matrix of a chain of n DOFs with springs to the next and the next but one, their
     stiffnesses spread log-uniformly over 10^+-*spread*, with every fifth of the first *cut*

@@ -247,6 +247,9 @@ def _reduction(held, mechanism, n_dof):
 #: a solution by the identity may end [-]: within a digit of it.
 ATTAINABLE = 10.0
 
+#: The factor by which each refinement of ``UpdatedSolver`` must reduce the residual to go on [-].
+CONVERGING = 0.5
+
 #: Memory the dense columns Z of ``UpdatedSolver`` may take [bytes]: a few hundred DOFs of a
 #: 100,000-DOF lattice, so that a break sequence refactorises every few dozen breaks.
 Z_BYTES = 1e9
@@ -264,10 +267,15 @@ class UpdatedSolver:
     A lattice's stiffness matrix is ill-conditioned (translations against rotations, beams'
     bending), and the identity loses digits a direct solve keeps. So the unknowns are scaled by
     the diagonal of A0 (each diagonal entry 1), and the solution refined (x += the identity applied
-    to r - A x) until its residual |r - A x| / |r| (maximum norms, scaled unknowns) is below
+    to r - A x) until its residual |r - A x| / |r| (maximum norms, scaled unknowns; A x as
+    A0 x + T^T Delta T x, A0 the matrix factorised: the product K (T x) in the unscaled DOFs
+    rounds a near-mechanism's mode of x, which both solutions carry alike, to a residual some
+    hundred times a direct solve's, and failed sound solutions) is below
     *rtol* or below ``ATTAINABLE`` times the residual of the direct solve on K0's factorisation
-    (``attainable``), at most *refinements* times (the norm of x is not in it, so a
-    near-mechanism's mode in x cannot hide it). A direct solve's residual is near the machine's
+    (``attainable``), at most *refinements* times and while each refinement takes the residual
+    under ``CONVERGING`` times the last (the norm of x is not in it, so a near-mechanism's mode in
+    x cannot hide it; near a mechanism the identity converges slowly, a digit in two or three
+    refinements, and one solve per refinement is still far cheaper than a factorisation). A direct solve's residual is near the machine's
     epsilon on a small lattice; on a wide one (more DOFs, a wider spread of stiffness) it lies
     above *rtol*, which alone would then reject every identity, as no direct solve could pass it
     either. K becomes the new K0 (a direct solve, refactorised) when that fails (a K near a
@@ -277,7 +285,7 @@ class UpdatedSolver:
     rows of D zero, stays in it), so that the identity reads Z as a view, without copying it. The
     result is that of a direct solve to rounding."""
 
-    def __init__(self, held, mechanism=None, max_rank=600, rtol=1e-12, refinements=8):
+    def __init__(self, held, mechanism=None, max_rank=600, rtol=1e-12, refinements=30):
         self.held, self.mechanism, self.rtol, self.refinements = np.asarray(held, bool), mechanism, rtol, refinements
         self.t = _reduction(self.held, mechanism, len(self.held))
         self.max_rank = max(12, min(max_rank, int(Z_BYTES / 8 / max(self.t.shape[1], 1))))
@@ -296,6 +304,7 @@ class UpdatedSolver:
             self.t = (self.t @ diags(scale)).tocsr()
             a = (diags(scale) @ a @ diags(scale)).tocsc()
             self.scaled = True
+        self.a0 = a.tocsr()  # the residual's A0, in the scaled unknowns
         self.lu = splu(a)
         self.z = np.empty((a.shape[0], 0))  # the columns of Z, in the order of zdofs (capacity grows)
         self.zdofs = []  # the DOFs of the columns of Z, in the order they first changed
@@ -317,7 +326,7 @@ class UpdatedSolver:
                 return solve(k, self.held, u, f, self.mechanism)
             rhs = self.t.T @ load
             x = self.lu.solve(rhs)
-            self.attainable = self._residual(k, rhs, x)[0]
+            self.attainable = self._residual(None, rhs, x)[0]
         u[:] = u_p + self.t @ x
         return u
 
@@ -352,19 +361,26 @@ class UpdatedSolver:
                 return y - z @ lu_solve(capacitance, d @ (qt @ y), check_finite=False)
         else:
             apply = self.lu.solve
-        x = apply(rhs)
+        x, last = apply(rhs), math.inf
         for _ in range(self.refinements + 1):
             if not np.all(np.isfinite(x)):
                 return None
-            self.residual, res = self._residual(k, rhs, x)
+            self.residual, res = self._residual(delta, rhs, x)
             if self.residual <= max(self.rtol, ATTAINABLE * self.attainable):
                 return x
+            if self.residual > CONVERGING * last:  # no longer converging: a refactorisation is cheaper
+                return None
+            last = self.residual
             x = x + apply(res)
         return None
 
-    def _residual(self, k, rhs, x):
-        """(|rhs - A x| / |rhs| in maximum norms, rhs - A x), in the scaled unknowns."""
-        res = rhs - self.t.T @ (k @ (self.t @ x))
+    def _residual(self, delta, rhs, x):
+        """(|rhs - A x| / |rhs| in maximum norms, rhs - A x), in the scaled unknowns, for A = T^T (K0 +
+        *delta*) T (*delta* None: K0's A0)."""
+        ax = self.a0 @ x
+        if delta is not None and delta.nnz:
+            ax = ax + self.t.T @ (delta @ (self.t @ x))
+        res = rhs - ax
         scale = np.abs(rhs).max()
         return (np.abs(res).max() / scale if scale else 0.0), res
 
