@@ -250,6 +250,11 @@ ATTAINABLE = 10.0
 #: The factor by which each refinement of ``UpdatedSolver`` must reduce the residual to go on [-].
 CONVERGING = 0.5
 
+#: The residual at which ``UpdatedSolver`` takes a refined solution that has stopped converging [-]:
+#: on the main job's lattice eight rows wide such solutions' failure indices lie within about 200
+#: times their residual of a direct solve's (doc/benchmarks.md, "The share's break sequence").
+SUFFICIENT = 1e-10
+
 #: Memory the dense columns Z of ``UpdatedSolver`` may take [bytes]: a few hundred DOFs of a
 #: 100,000-DOF lattice, so that a break sequence refactorises every few dozen breaks.
 Z_BYTES = 1e9
@@ -275,7 +280,10 @@ class UpdatedSolver:
     (``attainable``), at most *refinements* times and while each refinement takes the residual
     under ``CONVERGING`` times the last (the norm of x is not in it, so a near-mechanism's mode in
     x cannot hide it; near a mechanism the identity converges slowly, a digit in two or three
-    refinements, and one solve per refinement is still far cheaper than a factorisation). A direct solve's residual is near the machine's
+    refinements, and one solve per refinement is still far cheaper than a factorisation). A
+    solution whose refinement stops converging is taken if its residual is below ``SUFFICIENT``
+    (on a lattice eight rows wide the refinement stops between 1e-12 and 1e-9 where the direct
+    solve reaches 3e-15: a floor set by the lattice's conditioning). A direct solve's residual is near the machine's
     epsilon on a small lattice; on a wide one (more DOFs, a wider spread of stiffness) it lies
     above *rtol*, which alone would then reject every identity, as no direct solve could pass it
     either. K becomes the new K0 (a direct solve, refactorised) when that fails (a K near a
@@ -283,7 +291,7 @@ class UpdatedSolver:
     *max_rank* DOFs or the dense Z past ``Z_BYTES``. The columns of Z are kept in one array in the
     order their DOFs first changed, and S is taken in that order (a DOF whose change has gone, its
     rows of D zero, stays in it), so that the identity reads Z as a view, without copying it. The
-    result is that of a direct solve to rounding."""
+    result is that of a direct solve to the lattice's conditioning."""
 
     def __init__(self, held, mechanism=None, max_rank=600, rtol=1e-12, refinements=30):
         self.held, self.mechanism, self.rtol, self.refinements = np.asarray(held, bool), mechanism, rtol, refinements
@@ -368,8 +376,8 @@ class UpdatedSolver:
             self.residual, res = self._residual(delta, rhs, x)
             if self.residual <= max(self.rtol, ATTAINABLE * self.attainable):
                 return x
-            if self.residual > CONVERGING * last:  # no longer converging: a refactorisation is cheaper
-                return None
+            if self.residual > CONVERGING * last:  # no longer converging
+                return x if self.residual <= SUFFICIENT else None
             last = self.residual
             x = x + apply(res)
         return None
