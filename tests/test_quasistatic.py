@@ -164,6 +164,27 @@ def test_the_tip_shares_break_sequence_is_the_corrected_lattices_limit(make, mon
     assert math.isnan(report.start_against_static(t, np.r_[disp, 1.2 * s_disp[-1]], later, 7.0))
 
 
+class _Direct:
+    """A direct solve of every state, in place of ``statics.UpdatedSolver``."""
+
+    def __init__(self, held, mechanism=None):
+        self.held, self.mechanism = held, mechanism
+
+    def solve(self, k, u, f=None):
+        return statics.solve(k, self.held, u, f, self.mechanism)
+
+
+def _counted(made):
+    """``statics.UpdatedSolver`` that appends each solver it makes to *made*."""
+
+    class Counted(statics.UpdatedSolver):
+        def __init__(self, *args, **kw):
+            super().__init__(*args, **kw)
+            made.append(self)
+
+    return Counted
+
+
 @pytest.mark.parametrize("make", [_short_dcb, _short_enf], ids=["DCB", "ENF"])
 def test_the_break_sequence_on_one_factorisation_is_that_of_direct_solves(make, monkeypatch):
     """``statics.UpdatedSolver`` (one factorisation for the break sequence, each break a low-rank
@@ -172,21 +193,10 @@ def test_the_break_sequence_on_one_factorisation_is_that_of_direct_solves(make, 
     rounding), in mode I and in mode II with its pressed crack faces, and it refactorises rarely."""
     test = make(3, tip_correction=False)
     made = []
-
-    class Counted(statics.UpdatedSolver):
-        def __init__(self, *args, **kw):
-            super().__init__(*args, **kw)
-            made.append(self)
-
-    class Direct:
-        def __init__(self, held, mechanism=None):
-            self.held, self.mechanism = held, mechanism
-
-        def solve(self, k, u, f=None):
-            return statics.solve(k, self.held, u, f, self.mechanism)
+    Counted = _counted(made)
 
     runs = {}
-    for name, solver in (("updated", Counted), ("direct", Direct)):
+    for name, solver in (("updated", Counted), ("direct", _Direct)):
         monkeypatch.setattr(statics, "UpdatedSolver", solver)
         runs[name] = quasistatic.crack_growth(test, breaks=30, until=math.inf)
     updated, direct = runs["updated"], runs["direct"]
@@ -205,21 +215,10 @@ def test_a_wide_lattice_keeps_its_break_sequence_on_one_factorisation(monkeypatc
     Measured on the factorised A0 they stay on one factorisation, with the bonds, loads and share
     of direct solves."""
     made = []
-
-    class Counted(statics.UpdatedSolver):
-        def __init__(self, *args, **kw):
-            super().__init__(*args, **kw)
-            made.append(self)
-
-    class Direct:
-        def __init__(self, held, mechanism=None):
-            self.held, self.mechanism = held, mechanism
-
-        def solve(self, k, u, f=None):
-            return statics.solve(k, self.held, u, f, self.mechanism)
+    Counted = _counted(made)
 
     tips = {}
-    for name, solver in (("updated", Counted), ("direct", Direct)):
+    for name, solver in (("updated", Counted), ("direct", _Direct)):
         monkeypatch.setattr(statics, "UpdatedSolver", solver)
         tips[name] = dcb.DCB(dcb.params("fast", model_rows=4)).tip
     updated, direct = tips["updated"].start, tips["direct"].start
