@@ -208,12 +208,12 @@ def test_the_break_sequence_on_one_factorisation_is_that_of_direct_solves(make, 
 
 @pytest.mark.slow
 def test_a_wide_lattice_keeps_its_break_sequence_on_one_factorisation(monkeypatch):
-    """The tip share of the main job's lattice four rows wide (its bonds still interactions): its
-    direct solves' residuals reach 1e-15, and the identity's refined solutions do as well, but
-    measured through the unscaled product K (T x) they stalled near 1e-12 (the rounding of a
-    near-mechanism's mode, which both solutions carry) and refactorised at 41 of 117 breaks.
-    Measured on the factorised A0 they stay on one factorisation, with the bonds, loads and share
-    of direct solves."""
+    """The tip share of the main job's lattice four rows wide (its bonds still interactions): the
+    identity's refined solutions reach a direct solve's residual on the factorised A0, but measured
+    through the unscaled product K (T x) they stalled above its bound (the rounding of a
+    near-mechanism's mode, which both solutions carry) and refactorised at many breaks
+    (doc/benchmarks.md). Measured on A0 they stay on one factorisation, with the bonds, loads and
+    share of direct solves."""
     made = []
     Counted = _counted(made)
 

@@ -250,9 +250,9 @@ ATTAINABLE = 10.0
 #: The factor by which each refinement of ``UpdatedSolver`` must reduce the residual to go on [-].
 CONVERGING = 0.5
 
-#: The residual at which ``UpdatedSolver`` takes a refined solution that has stopped converging [-]:
-#: on the main job's lattice eight rows wide such solutions' failure indices lie within about 200
-#: times their residual of a direct solve's (doc/benchmarks.md, "The share's break sequence").
+#: The residual at which ``UpdatedSolver`` takes a refined solution that has stopped converging [-]
+#: (how far such solutions' failure indices lie from a direct solve's: doc/benchmarks.md, "The
+#: share's break sequence on wide slices").
 SUFFICIENT = 1e-10
 
 #: Memory the dense columns Z of ``UpdatedSolver`` may take [bytes]: a few hundred DOFs of a
@@ -274,17 +274,17 @@ class UpdatedSolver:
     the diagonal of A0 (each diagonal entry 1), and the solution refined (x += the identity applied
     to r - A x) until its residual |r - A x| / |r| (maximum norms, scaled unknowns; A x as
     A0 x + T^T Delta T x, A0 the matrix factorised: the product K (T x) in the unscaled DOFs
-    rounds a near-mechanism's mode of x, which both solutions carry alike, to a residual some
-    hundred times a direct solve's, and failed sound solutions) is below
+    rounds a near-mechanism's mode of x, which both solutions carry alike, to a residual far above
+    a direct solve's, and failed sound solutions) is below
     *rtol* or below ``ATTAINABLE`` times the residual of the direct solve on K0's factorisation
     (``attainable``), at most *refinements* times and while each refinement takes the residual
     under ``CONVERGING`` times the last (the norm of x is not in it, so a near-mechanism's mode in
-    x cannot hide it; near a mechanism the identity converges slowly, a digit in two or three
-    refinements, and one solve per refinement is still far cheaper than a factorisation). A
+    x cannot hide it; near a mechanism the identity converges slowly, and one solve per
+    refinement is still far cheaper than a factorisation). A
     solution whose refinement stops converging is taken if its residual is below ``SUFFICIENT``
-    (on a lattice eight rows wide the refinement stops between 1e-12 and 1e-9 where the direct
-    solve reaches 3e-15: a floor set by the lattice's conditioning). A direct solve's residual is near the machine's
-    epsilon on a small lattice; on a wide one (more DOFs, a wider spread of stiffness) it lies
+    (on a wide lattice the refinement stops far above a direct solve's residual: a floor set by
+    the lattice's conditioning). A direct solve's residual is near the machine's epsilon on a
+    small lattice; on a wide one (more DOFs, a wider spread of stiffness) it lies
     above *rtol*, which alone would then reject every identity, as no direct solve could pass it
     either. K becomes the new K0 (a direct solve, refactorised) when that fails (a K near a
     mechanism), when S grows past
