@@ -3,6 +3,9 @@
 #include <lib/high-precision/Constants.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
+#include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace yade {
 
@@ -67,7 +70,13 @@ const char* LatticeIntegrator::unsupported()
 
 void LatticeIntegrator::action()
 {
-	if (unsupported()) {
+	if (not(massScale.minCoeff() > 0) or not std::isfinite(massScale.maxCoeff()))
+		throw std::invalid_argument("LatticeIntegrator.massScale must be positive and finite on every axis");
+	if (const char* why = unsupported()) {
+		// NewtonIntegrator has one mass per body: its loop cannot take a step with another inertia along one axis
+		if (massScale != Vector3r::Ones())
+			throw std::runtime_error(
+			        std::string("LatticeIntegrator.massScale is not (1, 1, 1), which only its own loop takes: this step has ") + why);
 		fallbacks++;
 		NewtonIntegrator::action();
 		return;
@@ -131,6 +140,9 @@ LatticeIntegrator::integrateRange(long begin, long end, const Vector3r* force, c
 	const bool  damped     = damping != 0;
 	const bool  hasGravity = gravity != Vector3r::Zero();
 	const bool  energy     = scene->trackEnergy;
+	// the translational inertia along each axis (selective mass scaling); unscaled, the arithmetic is NewtonIntegrator's to the bit
+	const bool     scaled = massScale != Vector3r::Ones();
+	const Vector3r scale  = massScale;
 	for (long id = begin; id < end; id++) {
 		ParallelBondEngine::prefetchState(bodies, id);
 		const Body* b = bodies[id].get();
@@ -147,19 +159,21 @@ LatticeIntegrator::integrateRange(long begin, long end, const Vector3r* force, c
 		if (energy) { // NewtonIntegrator::updateEnergy, before the velocities change; summed here, added once
 			if (damped and s.isDamped)
 				sums.dissipated += (s.vel.cwiseAbs().dot((f + s.mass * gravity).cwiseAbs()) + s.angVel.cwiseAbs().dot(m.cwiseAbs())) * damping * dt;
-			sums.kinTrans += 0.5 * s.mass * s.vel.squaredNorm();
+			sums.kinTrans += 0.5 * s.mass * (scaled ? s.vel.dot(scale.cwiseProduct(s.vel)) : s.vel.squaredNorm());
 			sums.kinRot += 0.5 * s.angVel.dot(s.inertia.cwiseProduct(s.angVel));
 			sums.gravityWork -= gravity.dot(s.vel) * s.mass * dt;
 		}
 		if (blocked != State::DOF_ALL) {
 			Vector3r linAccel, angAccel;
 			if (blocked == 0) {
-				linAccel = dampGravity ? Vector3r(f / s.mass + gravity) : Vector3r(f / s.mass);
+				const Vector3r a = scaled ? Vector3r(f.cwiseQuotient(s.mass * scale)) : Vector3r(f / s.mass);
+				linAccel         = dampGravity ? Vector3r(a + gravity) : a;
 				angAccel = m.cwiseQuotient(s.inertia);
 			} else {
 				linAccel = angAccel = Vector3r::Zero();
 				for (int i = 0; i < 3; i++) {
-					if (not(blocked & State::axisDOF(i, false))) linAccel[i] += f[i] / s.mass + (dampGravity ? gravity[i] : Real(0));
+					if (not(blocked & State::axisDOF(i, false)))
+						linAccel[i] += f[i] / (scaled ? s.mass * scale[i] : s.mass) + (dampGravity ? gravity[i] : Real(0));
 					if (not(blocked & State::axisDOF(i, true))) angAccel[i] += m[i] / s.inertia[i];
 				}
 			}
@@ -181,6 +195,17 @@ LatticeIntegrator::integrateRange(long begin, long end, const Vector3r* force, c
 			sums.maxDisp        = math::max(sums.maxDisp, (not most or most < b->bound->sweepLength) ? Real(0.5) : Real(2));
 		}
 	}
+}
+
+Real LatticeIntegrator::kineticEnergy() const
+{
+	Real sum = 0;
+	for (const auto& b : scene->bodies->body) {
+		if (not b or not b->isStandalone()) continue; // a clump's members move with it
+		const State& s = *b->state;
+		sum += 0.5 * s.mass * s.vel.dot(massScale.cwiseProduct(s.vel)) + 0.5 * s.angVel.dot(s.inertia.cwiseProduct(s.angVel));
+	}
+	return sum;
 }
 
 } // namespace yade

@@ -22,12 +22,18 @@ class LatticeIntegrator : public NewtonIntegrator {
 
 public:
 	void action() override;
+	Real kineticEnergy() const;
 	// clang-format off
-	YADE_CLASS_BASE_DOC_ATTRS(LatticeIntegrator,NewtonIntegrator,
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(LatticeIntegrator,NewtonIntegrator,
 		"NewtonIntegrator's leap-frog (the same translation, Cundall's local damping of the accelerations, :yref:`blockedDOFs<State.blockedDOFs>`, gravity and spherical rotation) in one flat loop over the bodies, for a scene of spheres such as a bonded lattice: the particles' :yref:`State` objects are fetched ahead (each is two pointers away), the damping's signs are taken without branches, a small rotation increment's quaternion comes from its series and the orientation's renormalisation from one Newton step (errors far below rounding), each body's force and torque are read from the force container's arrays, and the loop is compiled for baseline x86-64 and for x86-64-v3 (AVX2; chosen at load time) without fused multiply-adds, which would round otherwise; so the results equal NewtonIntegrator's to rounding at a fraction of its cost, and are the same on either instruction set. "
 		"Every attribute is NewtonIntegrator's and means the same; a collider reads :yref:`maxVelocitySq<NewtonIntegrator.maxVelocitySq>` as from NewtonIntegrator.\n\n"
 		"A step it does not cover falls back to NewtonIntegrator's own loop, with the same result: a periodic cell, clumps, an :yref:`aspherical<Body.aspherical>` body, density scaling or body callbacks. The bodies' flags are read in each step's own loop, for the next step: a clump is noticed at once (it adds a body), while a body made :yref:`aspherical<Body.aspherical>` between steps, no body being added, is integrated as a sphere for one more step. With :yref:`O.trackEnergy<Omega.trackEnergy>` it adds NewtonIntegrator's energy terms (kinetic, ``nonviscDamp``, ``gravWork``), each summed over the bodies once per step. :yref:`fallbacks<LatticeIntegrator.fallbacks>` counts those steps.",
 		((long,fallbacks,0,Attr::readonly,"Steps integrated by NewtonIntegrator's own loop, because of a case the fast loop does not cover (see the class description) [-]."))
+		((Vector3r,massScale,Vector3r::Ones(),,"Each body's translational inertia along the global x, y and z axes as a multiple of its :yref:`mass<State.mass>` [-] (selective mass scaling): a body accelerates by $F_i/(m s_i)$ along axis $i$ and its kinetic energy is $\\sum_i m s_i v_i^2/2$. Above 1 along the fibres (with the moments of inertia scaled in :yref:`State.inertia`), the stiff axial and rotational modes of a fibre lattice slow down, so that its critical time step grows, while its bending (the loading mode of a delamination test) hardly changes. (1, 1, 1), the default, is NewtonIntegrator's arithmetic; any other value needs this loop (no fallback: NewtonIntegrator has one mass per body)."))
+		,
+		/* ctor */,
+		/* py */
+		.def("kineticEnergy",&LatticeIntegrator::kineticEnergy,"Kinetic energy of the bodies as this integrator moves them [J]: $\\sum m (s \\circ v) \\cdot v / 2 + \\omega \\cdot (I \\circ \\omega) / 2$ with :yref:`massScale<LatticeIntegrator.massScale>` $s$ (``utils.kineticEnergy()`` when it is (1, 1, 1)).")
 	);
 	// clang-format on
 	DECLARE_LOGGER;

@@ -1,4 +1,5 @@
 #include "ParallelBondEngine.hpp"
+#include "LatticeIntegrator.hpp"
 #include "ParallelBondPhys.hpp"
 #include <lib/base/LoggingUtils.hpp>
 #include <lib/high-precision/Constants.hpp>
@@ -421,12 +422,19 @@ void ParallelBondEngine::action()
 	return gone;
 }
 
-// Gershgorin's bound: the highest frequency of the bonded lattice is at most sqrt(2 k / m) per particle, k the sum of its
-// bond stiffnesses (translation) or k_s A arm^2 + k_n I (rotation), so a step up to sqrt(2 m / k) is stable.
+// Gershgorin's bound: the highest frequency of the bonded lattice is at most sqrt(2 k / m) per particle, k the sum of its bonds'
+// largest stiffnesses (translation) or k_s A arm^2 + k_n I (rotation), so a step up to sqrt(2 m / k) is stable. Under selective
+// mass scaling (LatticeIntegrator.massScale s along the axes) a bond's largest stiffness per unit mass is that of
+// S^-1/2 (kn n n^T + ks (1 - n n^T)) S^-1/2, at most max(kn - ks, 0) |S^-1/2 n|^2 + ks / min(s): it depends on the bond's
+// direction, the stiff fibres' along the heavy axis.
 Real ParallelBondEngine::criticalTimeStep() const
 {
-	const size_t      nBodies = scene->bodies->size();
-	std::vector<Real> kt(nBodies, 0), kr(nBodies, 0);
+	const size_t nBodies = scene->bodies->size();
+	Vector3r     scale   = Vector3r::Ones(); // the translational inertia per axis the integrator gives the bodies
+	for (const auto& e : scene->engines)
+		if (const auto* integrator = dynamic_cast<const LatticeIntegrator*>(e.get())) scale = integrator->massScale;
+	const bool        scaled = scale != Vector3r::Ones();
+	std::vector<Real> kt(nBodies, 0), kr(nBodies, 0); // kt: the stiffnesses over the inertia's scale along their directions
 	for (size_t b = 0; b < id1.size(); b++) {
 		if (bonded[b] < 0) continue;
 		Real kn, ks, bendingStiffness = 0;
@@ -440,8 +448,10 @@ Real ParallelBondEngine::criticalTimeStep() const
 			kn = contact[b][0];
 			ks = contact[b][1];
 		}
-		kt[id1[b]] += math::max(kn, ks);
-		kt[id2[b]] += math::max(kn, ks);
+		const Real largest = scaled ? ks / scale.minCoeff() + math::max(kn - ks, Real(0)) * normal[b].cwiseAbs2().cwiseQuotient(scale).sum()
+		                            : math::max(kn, ks);
+		kt[id1[b]] += largest;
+		kt[id2[b]] += largest;
 		kr[id1[b]] += ks * radius1[b] * radius1[b] + bendingStiffness;
 		kr[id2[b]] += ks * radius2[b] * radius2[b] + bendingStiffness;
 	}

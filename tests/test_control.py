@@ -231,3 +231,19 @@ def test_the_hold_at_the_crack_start_takes_the_crack_run_out_of_the_peak(tmp_pat
             assert not np.any(rows[:, 9]) and math.isnan(s["hold_steps"])
     assert abs(out[True]["start_static_peak_error"]) < 0.05
     assert out[True]["start_static_peak_error"] < out[False]["start_static_peak_error"]
+
+
+@pytest.mark.slow
+def test_mass_scaling_halves_the_steps_of_a_run_within_its_tolerance(tmp_path):
+    """The small DCB toward 5% with selective mass scaling (``mass_scaling`` = 4) and without: the
+    scaled run's peak is within the tolerance of the lattice's own quasi-static limit (sequential
+    linear statics, no inertia), its crack reaches the same length at the target, and it takes at
+    most 0.65 of the steps (its step about 2x, the controller's speeds alike)."""
+    plain, plain_table, ps, _ = _run(tmp_path, "plain", tolerance=0.05, rate=0.1)
+    test, table, s, _ = _run(tmp_path, "scaled", tolerance=0.05, rate=0.1, mass_scaling=4.0)
+    static = quasistatic.crack_growth(dcb.DCB(plain.p), breaks=60, until=plain.p.target)
+    peak = quasistatic.displacement_control(static)[1].max()
+    assert s["peak_load"] == pytest.approx(peak, rel=0.05)
+    assert s["steps"] <= 0.65 * ps["steps"]
+    crack = 2  # crack_primary [mm], the last row
+    assert table[-1, crack] == pytest.approx(plain_table[-1, crack], abs=2 * test.d * 1e3)

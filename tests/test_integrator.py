@@ -74,3 +74,55 @@ def test_the_lattice_integrator_falls_back_to_newton_where_it_does_not_apply():
     got = small_dcb(LatticeIntegrator, 200, damping=0.2, before=aspherical)
     _agree(ref, got, 0.0)
     assert got[5].fallbacks == 200
+
+
+def _free_sphere(scale, force):
+    """One free sphere under a constant *force* [N], integrated by a LatticeIntegrator with
+    ``massScale`` *scale*; returns the body and the integrator."""
+    from yade import utils
+    from yade.wrapper import ForceResetter
+    O.reset()
+    body = utils.sphere((0, 0, 0), 1e-3, fixed=False)
+    O.bodies.append(body)
+    integrator = LatticeIntegrator(massScale=scale, damping=0.0, label="newton")
+    O.engines = [ForceResetter(), integrator]
+    O.forces.setPermF(body.id, force)
+    O.dt = 1e-6
+    return body, integrator
+
+
+def test_mass_scaling_accelerates_each_axis_by_its_own_inertia():
+    """Selective mass scaling (``massScale``): under a constant force each axis moves as a mass of
+    m s_i would, v_i = F_i n dt / (m s_i) and x_i = F_i n (n + 1) dt^2 / (2 m s_i) after n
+    leap-frog steps, and the kinetic energy the integrator reports is sum m s_i v_i^2 / 2 (plus the
+    rotation's, here none)."""
+    scale, force, n = (4.0, 1.0, 2.5), (1e-3, -2e-3, 3e-3), 100
+    body, integrator = _free_sphere(scale, force)
+    O.run(n, True)
+    m, dt = body.state.mass, O.dt
+    for i in range(3):
+        assert body.state.vel[i] == pytest.approx(force[i] * n * dt / (m * scale[i]), rel=1e-12)
+        assert body.state.pos[i] == pytest.approx(force[i] * n * (n + 1) * dt ** 2 / (2 * m * scale[i]), rel=1e-12)
+    expected = sum(0.5 * m * scale[i] * body.state.vel[i] ** 2 for i in range(3))
+    assert integrator.kineticEnergy() == pytest.approx(expected, rel=1e-12)
+    assert integrator.kineticEnergy() != pytest.approx(0.5 * m * body.state.vel.squaredNorm(), rel=1e-3)
+    assert integrator.fallbacks == 0
+
+
+def test_mass_scaling_refuses_what_it_cannot_integrate():
+    """A scale that is not positive, or a step only NewtonIntegrator's loop can take (one mass per
+    body: here an aspherical body), stops the run with an error naming massScale."""
+    body, integrator = _free_sphere((0.0, 1.0, 1.0), (1e-3, 0, 0))
+    with pytest.raises(Exception, match="massScale"):
+        O.step()
+    body, integrator = _free_sphere((2.0, 1.0, 1.0), (1e-3, 0, 0))
+    body.aspherical = True
+    with pytest.raises(Exception, match="massScale"):
+        O.step()
+    assert body.state.vel.norm() == 0  # nothing was integrated
+
+
+@pytest.mark.parametrize("bad", [0.5, float("nan"), float("inf"), -4.0])
+def test_mass_scaling_rejects_bad_values(bad):
+    with pytest.raises(ValueError, match="mass_scaling"):
+        dcb.check_params(dcb.params("fast", mass_scaling=bad))

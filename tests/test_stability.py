@@ -188,3 +188,23 @@ def test_density_scaling_keeps_the_quasi_static_initiation():
     assert firsts[0] == pytest.approx(static, rel=0.02)
     assert firsts[1] == pytest.approx(static, rel=0.02)
     assert max(ratios) < QUASI_STATIC_RATIO, ratios
+
+
+def test_mass_scaling_lengthens_the_step_below_the_critical_one_and_keeps_the_loading_mode():
+    """Selective mass scaling (``mass_scaling`` = 4: the inertia along the fibres and in rotation x 4)
+    on the main job's lattice: the step grows by Gershgorin's bound (about 2x), stays below the
+    scaled lattice's own critical step 2 / omega_max reduced by the damping's force factor (Lanczos
+    on its stiffness and its scaled inertia), and below the bond engine's bound, which sees the
+    integrator's inertia; the loading mode's frequency (the Rayleigh quotient of its statics) moves
+    by less than 1%, so the steps a loading takes at a given epsilon fall by the step's gain."""
+    from delam import quasistatic, statics
+    plain = dcb.DCB(dcb.params("fast"))
+    dt, omega = O.dt, quasistatic.loading_frequency(plain)
+    scaled = dcb.DCB(dcb.params("fast", mass_scaling=4.0))
+    critical = 2 / statics.highest_frequency()
+    assert tuple(statics.mass_scale()) == (4.0, 1.0, 1.0)
+    assert O.dt > 1.8 * dt
+    assert O.dt * math.sqrt(1 + scaled.p.damping) < critical
+    assert scaled.engine.criticalDt <= critical * (1 + 1e-6)
+    assert O.dt <= scaled.engine.criticalDt
+    assert quasistatic.loading_frequency(scaled) == pytest.approx(omega, rel=0.01)

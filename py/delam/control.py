@@ -156,7 +156,7 @@ class LoadingController:
         rotations from their reference state, ``State.displ`` and ``State.rot``, storing
         U = P delta / 2 / scale): the statics of a broken lattice leave the DOFs that lost their
         bonds undetermined, the run does not."""
-        from delam import quasistatic
+        from delam import quasistatic, statics
         t = self.test
         strain = 0.5 * t.load() * t.displacement() / t.scale
         if strain <= 0:
@@ -166,7 +166,8 @@ class LoadingController:
         inertia = np.array([tuple(s.inertia) for s in states])
         displ = np.array([tuple(s.displ()) for s in states])
         rot = np.array([tuple(s.rot()) for s in states])
-        modal = float(np.sum(mass * np.sum(displ ** 2, axis=1)) + np.sum(inertia * rot ** 2))
+        scale = statics.mass_scale()  # the integrator's inertia per axis (x 1 exactly without scaling)
+        modal = float(np.sum(mass * np.sum(scale * displ ** 2, axis=1)) + np.sum(inertia * rot ** 2))
         return math.sqrt(2 * strain / modal) if modal > 0 else self.omega
 
     # --- what it measures --------------------------------------------------------------------

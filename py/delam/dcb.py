@@ -57,6 +57,9 @@ class DCBParams:
     target: float = 12e-3          # m, final opening
     dt_safety: float = 0.6         # fraction of sqrt(m/k) (packing.stable_dt)
     density_scaling: float = 1.0   # particle masses and inertias x this (time step x its square root) [-]
+    mass_scaling: float = 1.0      # selective mass scaling: the particles' inertia along the fibres (x) and
+                                   # their moments of inertia x this, the step lengthened by what the lattice's
+                                   # Gershgorin bound then allows; the loading mode's frequency hardly moves [-]
     interval: int = 500            # steps between samples
     track_energy: bool = False
     fast_bonds: bool = True        # bonds in ParallelBondEngine (False: one interaction each, the law functor)
@@ -140,6 +143,9 @@ def check_params(p):
     from delam.calibration import check_positive
     for name in ("rate", "target", "dt_safety", "width", "thickness", "density_scaling", "tolerance"):
         check_positive(name, getattr(p, name))
+    if not (isinstance(p.mass_scaling, (int, float)) and math.isfinite(p.mass_scaling) and p.mass_scaling >= 1):
+        raise ValueError(f"mass_scaling must be a finite number >= 1 (the inertia along the fibres and in rotation "
+                         f"x this; 1: none), got {p.mass_scaling!r}")
     if not p.tolerance < 1:
         raise ValueError(f"tolerance is a fraction of the load, below 1; got {p.tolerance!r}")
     if p.model_width is not None and p.model_rows is not None:
@@ -220,6 +226,9 @@ class DCB:
         if p.density_scaling != 1:
             for b in O.bodies:
                 b.state.mass, b.state.inertia = b.state.mass * p.density_scaling, b.state.inertia * p.density_scaling
+        if p.mass_scaling != 1:  # the x part is the integrator's (install_engines: LatticeIntegrator.massScale)
+            for b in O.bodies:
+                b.state.inertia = b.state.inertia * p.mass_scaling
         self.upper = self._hinge_line(self.lam.groups["load_upper"], upper=True)
         self.lower = self._hinge_line(self.lam.groups["load_lower"], upper=False)
         self._boundary_conditions()
@@ -243,6 +252,10 @@ class DCB:
         self.controllers = self._controllers()
         self.install_engines()
         O.dt = packing.stable_dt(self.lam, p.dt_safety)
+        if p.mass_scaling != 1:
+            O.dt *= self.mass_scaling_gain()
+            if self.engine is not None:  # and within the presets' fraction of the bond engine's own bound
+                O.dt = min(O.dt, p.dt_safety / math.sqrt(2) * self.engine.criticalDt)
         self.gap0 = self._gap()
         self.target = p.target
         n_soft = sum(v for k, v in self.lam.bond_counts.items() if k.startswith("softening"))
@@ -278,7 +291,26 @@ class DCB:
         bond_engine = (self.engine or True) if fast_bonds or self.engine is not None else None
         self.engine = engines.install(self.lam.loop, damping=self.p.damping, bond_engine=bond_engine,
                                       collider=self.collider, runners=self.runners,
-                                      roles=list(self.lam.roles.values()), controllers=self.controllers)
+                                      roles=list(self.lam.roles.values()), controllers=self.controllers,
+                                      mass_scale=self.mass_scale)
+
+    @property
+    def mass_scale(self):
+        """The integrator's translational inertia per global axis, a multiple of each mass [-]: the
+        fibres' direction (x) x ``mass_scaling`` (``LatticeIntegrator.massScale``)."""
+        return (self.p.mass_scaling, 1.0, 1.0)
+
+    def mass_scaling_gain(self):
+        """How much longer a step selective mass scaling allows [-]: Gershgorin's lower bound of the
+        lattice's critical step (``statics.gershgorin_step``) with the scaled inertia over the same
+        bound with the particles' own, so that the scaled step keeps the presets' distance from the
+        critical one (the bound's ratio is below the critical steps' own, doc/results.md)."""
+        from delam import statics
+        masses = statics.dof_masses()
+        own = masses.copy()
+        own[:, 0] /= self.p.mass_scaling
+        own[:, 3:] /= self.p.mass_scaling
+        return statics.gershgorin_step(masses) / statics.gershgorin_step(own)
 
     def add_runner(self, func, period, label, real_period=None):
         """Run *func* () every *period* steps, or every *real_period* seconds of wall time if
@@ -486,7 +518,10 @@ class DCB:
         return breaks.released_ratio(breaks.break_record(self.lam.law), primary_only)
 
     def kinetic_energy(self):
-        """Kinetic energy of all particles [J]."""
+        """Kinetic energy of all particles [J], with the inertia the integrator gives them (under
+        ``mass_scaling``: ``LatticeIntegrator.kineticEnergy``)."""
+        if self.p.mass_scaling != 1:
+            return engines.integrator().kineticEnergy()
         return utils.kineticEnergy()
 
 

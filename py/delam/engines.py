@@ -118,7 +118,7 @@ def call(label):
         _CALLBACKS[label]()
 
 
-def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), roles=(), controllers=()):
+def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), roles=(), controllers=(), mass_scale=(1, 1, 1)):
     """Set ``O.engines`` for a bonded scene and return its ``ParallelBondEngine`` (or None).
 
     *loop*: the InteractionLoop of the bond law (``bond_loop``). *damping*: the integrator's
@@ -128,6 +128,8 @@ def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), role
     crack-face contacts, or None. *runners*: PyRunners (``runner``), run last in their order.
     *controllers*: PyRunners that set held DOFs' velocities from the step's forces (a loading
     lever), run right before NewtonIntegrator so that it moves them by this step's velocities.
+    *mass_scale*: the integrator's translational inertia per global axis, a multiple of each mass
+    (``LatticeIntegrator.massScale``; selective mass scaling, ``DCBParams.mass_scaling``).
     The list is checked by ``check_engines`` before it is set.
     """
     law = law_of(loop)
@@ -137,7 +139,7 @@ def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), role
         bond_engine.breaks, bond_engine.recordBreaks = law.breaks, law.recordBreaks
     engines = ([ForceResetter()] + ([bond_engine] if bond_engine is not None else []) +
                ([collider] if collider is not None else []) +
-               [loop] + list(controllers) + [LatticeIntegrator(damping=damping, label="newton")] + list(runners))
+               [loop] + list(controllers) + [LatticeIntegrator(damping=damping, massScale=tuple(mass_scale), label="newton")] + list(runners))
     check_engines(engines, roles)
     # With the bonds in the engine and no collider, the loop is left nothing (but what a user adds):
     # on one thread it spares each step a parallel region with nothing in it.
@@ -146,6 +148,14 @@ def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), role
     if bond_engine is not None:
         bond_engine.adopt()  # after the collider is in place: bonds it could see stay interactions
     return bond_engine
+
+
+def integrator():
+    """The scene's ``LatticeIntegrator`` (labelled ``newton`` by ``install``)."""
+    found = [e for e in O.engines if isinstance(e, LatticeIntegrator)]
+    if not found:
+        raise RuntimeError("O.engines has no LatticeIntegrator (delam.engines.install sets one)")
+    return found[0]
 
 
 def engine_roles(engines=None):

@@ -113,6 +113,9 @@ def check(test):
     p = test.p
     if getattr(p, "control", False):
         raise ValueError("control must be False under MPI: the loading controller needs the whole lattice in one process")
+    if getattr(p, "mass_scaling", 1) != 1:
+        raise ValueError("mass_scaling must be 1 under MPI: the kinetic energies and frequencies gathered over the "
+                         "processes take each body's one mass")
     if test.engine is None:
         raise ValueError("fast_bonds must be True under MPI: the bonds must be the ParallelBondEngine's")
     zone = set(contact_zone(test))

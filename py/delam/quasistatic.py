@@ -392,12 +392,14 @@ def geometric_stiffening(test, displacement):
 
 def rayleigh(u, energy):
     """Rayleigh quotient of the displacement field *u* (N x 6 [m, rad]) that stores *energy* [J]:
-    omega = sqrt(2 energy / sum(m u^2 + I theta^2)) [rad/s], the frequency of a mode of that shape.
-    For the static field of the load-point move it is the loading mode's: a structure that follows
-    its static path at load-point speed v has kinetic energy K = U (v / (omega delta))^2."""
+    omega = sqrt(2 energy / sum(m u^2 + I theta^2)) [rad/s], the frequency of a mode of that shape,
+    with the inertia per DOF the integrator gives (``statics.dof_masses``). For the static field of
+    the load-point move it is the loading mode's: a structure that follows its static path at
+    load-point speed v has kinetic energy K = U (v / (omega delta))^2."""
     mass = np.array([b.state.mass for b in O.bodies])
     inertia = np.array([tuple(b.state.inertia) for b in O.bodies])
-    modal = float(np.sum(mass * np.sum(u[:, :3] ** 2, axis=1)) + np.sum(inertia * u[:, 3:] ** 2))
+    scale = statics.mass_scale()  # x 1 exactly where there is none: the same sums as without
+    modal = float(np.sum(mass * np.sum(scale * u[:, :3] ** 2, axis=1)) + np.sum(inertia * u[:, 3:] ** 2))
     return math.sqrt(2 * energy / modal) if modal > 0 else math.inf
 
 

@@ -17,7 +17,7 @@ from scipy.linalg import lu_factor, lu_solve
 from scipy.sparse import coo_matrix, diags
 from scipy.sparse.linalg import splu, spsolve
 from yade import O
-from yade.wrapper import ParallelBondEngine
+from yade.wrapper import LatticeIntegrator, ParallelBondEngine
 
 from delam import bondlaw
 
@@ -484,18 +484,52 @@ def interface_response(arr, u):
     return out
 
 
+def mass_scale():
+    """The translational inertia per global axis as a multiple of each body's mass [-]: the scene's
+    ``LatticeIntegrator.massScale`` (selective mass scaling), (1, 1, 1) without one."""
+    for e in O.engines:
+        if isinstance(e, LatticeIntegrator):
+            return np.array(tuple(e.massScale))
+    return np.ones(3)
+
+
+def dof_masses():
+    """(n, 6) array of the bodies' inertia per DOF as the integrator moves them: the mass times
+    ``mass_scale`` along x, y, z [kg], the moments of inertia (``State.inertia``) [kg m^2]; zero
+    rows for erased ids. The one place the dynamics' masses are read for statics, frequencies and
+    kinetic energies."""
+    masses = np.zeros((len(O.bodies), 6))
+    scale = mass_scale()
+    for b in O.bodies:
+        masses[b.id, :3] = b.state.mass * scale
+        masses[b.id, 3:] = tuple(b.state.inertia)
+    return masses
+
+
+def _scaled(k, mass):
+    """M^-1/2 K M^-1/2 over the DOFs the bonds reach and the bodies' inertia moves, and those DOFs."""
+    free = np.flatnonzero((k.diagonal() > 0) & (mass > 0))
+    scale = diags(1 / np.sqrt(mass[free]))
+    return scale @ k[free][:, free] @ scale, free
+
+
+def gershgorin_step(masses=None):
+    """A lower bound [s] of the critical step 2 / omega_max of leap-frog on the scene's bonded
+    lattice: 2 / sqrt(r), r the largest row sum of |M^-1/2 K M^-1/2| (Gershgorin), K the intact
+    bonds' stiffness (``stiffness_matrix``), M the (n, 6) *masses* (``dof_masses`` if None). One
+    sparse product: it compares the steps two mass distributions allow (``delam.dcb`` scales the
+    presets' step by it under selective mass scaling)."""
+    k = stiffness_matrix()
+    mass = (dof_masses() if masses is None else np.asarray(masses, float)).ravel()
+    a, _ = _scaled(k, mass)
+    return float(2 / math.sqrt(abs(a).sum(axis=1).max()))
+
+
 def highest_frequency():
     """The highest angular frequency omega_max [rad/s] of the scene's bonded lattice: the largest
     eigenvalue of M^-1/2 K M^-1/2 over the DOFs its intact bonds reach (Lanczos, ``eigsh``), K the
-    bonds' stiffness matrix (``stiffness_matrix``), M the particles' masses and moments of inertia.
-    Leap-frog without damping is stable for O.dt < 2 / omega_max."""
+    bonds' stiffness matrix (``stiffness_matrix``), M the inertia per DOF as the integrator moves
+    the particles (``dof_masses``). Leap-frog without damping is stable for O.dt < 2 / omega_max."""
     from scipy.sparse.linalg import eigsh
-    k = stiffness_matrix()
-    mass = np.zeros((k.shape[0] // 6, 6))
-    for b in O.bodies:
-        mass[b.id] = (b.state.mass,) * 3 + tuple(b.state.inertia)
-    mass = mass.ravel()
-    free = np.flatnonzero((k.diagonal() > 0) & (mass > 0))
-    scale = diags(1 / np.sqrt(mass[free]))
-    a = scale @ k[free][:, free] @ scale
+    a, _ = _scaled(stiffness_matrix(), dof_masses().ravel())
     return float(np.sqrt(eigsh(a, k=1, which="LA", return_eigenvectors=False, tol=1e-8)[0]))
