@@ -118,7 +118,8 @@ def call(label):
         _CALLBACKS[label]()
 
 
-def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), roles=(), controllers=(), mass_scale=(1, 1, 1)):
+def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), roles=(), controllers=(),
+            mass_scale=(1, 1, 1)):
     """Set ``O.engines`` for a bonded scene and return its ``ParallelBondEngine`` (or None).
 
     *loop*: the InteractionLoop of the bond law (``bond_loop``). *damping*: the integrator's
@@ -139,7 +140,8 @@ def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), role
         bond_engine.breaks, bond_engine.recordBreaks = law.breaks, law.recordBreaks
     engines = ([ForceResetter()] + ([bond_engine] if bond_engine is not None else []) +
                ([collider] if collider is not None else []) +
-               [loop] + list(controllers) + [LatticeIntegrator(damping=damping, massScale=tuple(mass_scale), label="newton")] + list(runners))
+               [loop] + list(controllers) +
+               [LatticeIntegrator(damping=damping, massScale=tuple(mass_scale), label="newton")] + list(runners))
     check_engines(engines, roles)
     # With the bonds in the engine and no collider, the loop is left nothing (but what a user adds):
     # on one thread it spares each step a parallel region with nothing in it.

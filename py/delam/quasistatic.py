@@ -393,7 +393,7 @@ def geometric_stiffening(test, displacement):
 def rayleigh(u, energy):
     """Rayleigh quotient of the displacement field *u* (N x 6 [m, rad]) that stores *energy* [J]:
     omega = sqrt(2 energy / sum(m u^2 + I theta^2)) [rad/s], the frequency of a mode of that shape,
-    with the inertia per DOF the integrator gives (``statics.dof_masses``). For the static field of
+    with the inertia per DOF the integrator gives (``statics.mass_scale``). For the static field of
     the load-point move it is the loading mode's: a structure that follows its static path at
     load-point speed v has kinetic energy K = U (v / (omega delta))^2."""
     mass = np.array([b.state.mass for b in O.bodies])

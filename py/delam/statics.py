@@ -496,8 +496,8 @@ def mass_scale():
 def dof_masses():
     """(n, 6) array of the bodies' inertia per DOF as the integrator moves them: the mass times
     ``mass_scale`` along x, y, z [kg], the moments of inertia (``State.inertia``) [kg m^2]; zero
-    rows for erased ids. The one place the dynamics' masses are read for statics, frequencies and
-    kinetic energies."""
+    rows for erased ids: the mass matrix of the lattice's frequencies (``highest_frequency``,
+    ``gershgorin_step``)."""
     masses = np.zeros((len(O.bodies), 6))
     scale = mass_scale()
     for b in O.bodies:
