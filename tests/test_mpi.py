@@ -121,7 +121,8 @@ def test_decomposition_keeps_a_range_in_one_slab():
 
 
 def test_what_needs_the_whole_lattice_is_refused_naming_it():
-    """The loading controller needs the whole lattice in one process: refused under MPI, by name."""
+    """The loading controller needs the whole lattice in one process, the law functor's bonds and
+    selective mass scaling are not split: refused under MPI, by name."""
     from delam import dcb
     t = dcb.DCB(dcb.params("paper", layers=2, model_width=2 * 0.54e-3, length=0.03, a0=0.01, control=True))
     with pytest.raises(ValueError, match="control"):
@@ -133,6 +134,9 @@ def test_what_needs_the_whole_lattice_is_refused_naming_it():
     t = dcb.DCB(dcb.params("paper", layers=2, model_width=2 * 0.54e-3, length=0.03, a0=0.01))
     t.controllers = [engines.runner(lambda: None, 1, "delamTestController")]  # reads forces MPI cannot gather
     with pytest.raises(ValueError, match="forces_z"):
+        mpi.check(t)
+    t = dcb.DCB(dcb.params("paper", layers=2, model_width=2 * 0.54e-3, length=0.03, a0=0.01, mass_scaling=4.0))
+    with pytest.raises(ValueError, match="mass_scaling"):  # the processes' sums take each body's one mass
         mpi.check(t)
 
 
