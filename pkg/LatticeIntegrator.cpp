@@ -37,6 +37,12 @@ namespace {
 		const Real angle = math::sqrt(angle2);
 		return Quaternionr(AngleAxisr(angle * dt, angVel / angle));
 	}
+	// A body's translational kinetic energy over its mass, times 2: sum s_i v_i^2 under mass scaling, |v|^2 (NewtonIntegrator's
+	// arithmetic, to the bit) without.
+	inline Real twiceTranslational(const Vector3r& vel, bool scaled, const Vector3r& scale)
+	{
+		return scaled ? vel.dot(scale.cwiseProduct(vel)) : vel.squaredNorm();
+	}
 	// Quaternion::normalize: q / |q|. A unit quaternion times a unit increment is off unit by rounding only; there one Newton step
 	// for 1/|q| (no square root, no division, whose latency the loop otherwise waits for) gives |q| = 1 as exactly: its error,
 	// 3/8 e^2 for |q|^2 = 1 + e, lies far below rounding for |e| < 1e-9.
@@ -159,7 +165,7 @@ LatticeIntegrator::integrateRange(long begin, long end, const Vector3r* force, c
 		if (energy) { // NewtonIntegrator::updateEnergy, before the velocities change; summed here, added once
 			if (damped and s.isDamped)
 				sums.dissipated += (s.vel.cwiseAbs().dot((f + s.mass * gravity).cwiseAbs()) + s.angVel.cwiseAbs().dot(m.cwiseAbs())) * damping * dt;
-			sums.kinTrans += 0.5 * s.mass * (scaled ? s.vel.dot(scale.cwiseProduct(s.vel)) : s.vel.squaredNorm());
+			sums.kinTrans += 0.5 * s.mass * twiceTranslational(s.vel, scaled, scale);
 			sums.kinRot += 0.5 * s.angVel.dot(s.inertia.cwiseProduct(s.angVel));
 			sums.gravityWork -= gravity.dot(s.vel) * s.mass * dt;
 		}
@@ -199,11 +205,12 @@ LatticeIntegrator::integrateRange(long begin, long end, const Vector3r* force, c
 
 Real LatticeIntegrator::kineticEnergy() const
 {
-	Real sum = 0;
+	const bool scaled = massScale != Vector3r::Ones();
+	Real       sum    = 0;
 	for (const auto& b : scene->bodies->body) {
 		if (not b or not b->isStandalone()) continue; // a clump's members move with it
 		const State& s = *b->state;
-		sum += 0.5 * s.mass * s.vel.dot(massScale.cwiseProduct(s.vel)) + 0.5 * s.angVel.dot(s.inertia.cwiseProduct(s.angVel));
+		sum += 0.5 * s.mass * twiceTranslational(s.vel, scaled, massScale) + 0.5 * s.angVel.dot(s.inertia.cwiseProduct(s.angVel));
 	}
 	return sum;
 }

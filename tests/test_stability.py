@@ -192,7 +192,7 @@ def test_density_scaling_keeps_the_quasi_static_initiation():
 
 def test_mass_scaling_lengthens_the_step_below_the_critical_one_and_keeps_the_loading_mode():
     """Selective mass scaling (``mass_scaling`` = 4: the inertia along the fibres and in rotation x 4)
-    on the main job's lattice: the step grows by Gershgorin's bound (about 2x), stays below the
+    on the main job's lattice: the step grows by Gershgorin's bound (by more than 1.8), stays below the
     scaled lattice's own critical step 2 / omega_max reduced by the damping's force factor (Lanczos
     on its stiffness and its scaled inertia), and below the bond engine's bound, which sees the
     integrator's inertia; the loading mode's frequency (the Rayleigh quotient of its statics) moves

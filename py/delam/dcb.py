@@ -310,7 +310,8 @@ class DCB:
         own = masses.copy()
         own[:, 0] /= self.p.mass_scaling
         own[:, 3:] /= self.p.mass_scaling
-        return statics.gershgorin_step(masses) / statics.gershgorin_step(own)
+        k = statics.stiffness_matrix()  # assembled once for both bounds
+        return statics.gershgorin_step(masses, k) / statics.gershgorin_step(own, k)
 
     def add_runner(self, func, period, label, real_period=None):
         """Run *func* () every *period* steps, or every *real_period* seconds of wall time if

@@ -152,12 +152,13 @@ def install(loop, damping=0.0, bond_engine=None, collider=None, runners=(), role
     return bond_engine
 
 
-def integrator():
-    """The scene's ``LatticeIntegrator`` (labelled ``newton`` by ``install``)."""
-    found = [e for e in O.engines if isinstance(e, LatticeIntegrator)]
-    if not found:
+def integrator(required=True):
+    """The scene's ``LatticeIntegrator`` (labelled ``newton`` by ``install``); without one, a
+    RuntimeError if *required*, else None."""
+    found = next((e for e in O.engines if isinstance(e, LatticeIntegrator)), None)
+    if found is None and required:
         raise RuntimeError("O.engines has no LatticeIntegrator (delam.engines.install sets one)")
-    return found[0]
+    return found
 
 
 def engine_roles(engines=None):

@@ -17,9 +17,9 @@ from scipy.linalg import lu_factor, lu_solve
 from scipy.sparse import coo_matrix, diags
 from scipy.sparse.linalg import splu, spsolve
 from yade import O
-from yade.wrapper import LatticeIntegrator, ParallelBondEngine
+from yade.wrapper import ParallelBondEngine
 
-from delam import bondlaw
+from delam import bondlaw, engines
 
 #: One intact bond: particle ids, ParallelBondRole, normal (1 to 2) and contact point [m] as
 #: numpy arrays, particle radii [m].
@@ -487,10 +487,8 @@ def interface_response(arr, u):
 def mass_scale():
     """The translational inertia per global axis as a multiple of each body's mass [-]: the scene's
     ``LatticeIntegrator.massScale`` (selective mass scaling), (1, 1, 1) without one."""
-    for e in O.engines:
-        if isinstance(e, LatticeIntegrator):
-            return np.array(tuple(e.massScale))
-    return np.ones(3)
+    integrator = engines.integrator(required=False)
+    return np.array(tuple(integrator.massScale)) if integrator is not None else np.ones(3)
 
 
 def dof_masses():
@@ -513,13 +511,13 @@ def _scaled(k, mass):
     return scale @ k[free][:, free] @ scale, free
 
 
-def gershgorin_step(masses=None):
+def gershgorin_step(masses=None, k=None):
     """A lower bound [s] of the critical step 2 / omega_max of leap-frog on the scene's bonded
     lattice: 2 / sqrt(r), r the largest row sum of |M^-1/2 K M^-1/2| (Gershgorin), K the intact
-    bonds' stiffness (``stiffness_matrix``), M the (n, 6) *masses* (``dof_masses`` if None). One
-    sparse product: it compares the steps two mass distributions allow (``delam.dcb`` scales the
-    presets' step by it under selective mass scaling)."""
-    k = stiffness_matrix()
+    bonds' stiffness (*k*, ``stiffness_matrix`` if None), M the (n, 6) *masses* (``dof_masses`` if
+    None). One sparse product: it compares the steps two mass distributions allow (``delam.dcb``
+    scales the presets' step by it under selective mass scaling)."""
+    k = stiffness_matrix() if k is None else k
     mass = (dof_masses() if masses is None else np.asarray(masses, float)).ravel()
     a, _ = _scaled(k, mass)
     return float(2 / math.sqrt(abs(a).sum(axis=1).max()))
