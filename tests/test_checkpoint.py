@@ -196,3 +196,29 @@ def test_a_part_timed_inside_another_counts_as_its_own():
     assert wall["inner"] == pytest.approx(0.2, abs=0.03)
     assert calls == dict(outer=1, inner=2)
 
+
+
+def test_a_checkpoint_from_a_build_with_other_classes_is_refused_naming_them(tmp_path):
+    """A scene file stores its objects' attributes in order without their names: one written by a
+    build whose classes had other attributes cannot be read (YADE reports only 'unregistered
+    class', or worse, reads shifted values). The checkpoint keeps the layout and the load names
+    the class and the attribute before touching the scene."""
+    p = dcb.params("paper", **SMALL)
+    prefix = str(tmp_path / "run")
+    _, _, ckpt = _run(p, dcb.DCB, prefix, steps=100)
+    ckpt.save()
+    layout = runner.scene_layout()
+    assert {"ParallelBondEngine", "LatticeIntegrator", "ParallelBondMat"} <= set(layout)
+    assert "massScale" in layout["LatticeIntegrator"]
+    state = prefix + "-checkpoint.json"
+    with open(state) as f:
+        saved = json.load(f)
+    saved["layout"]["LatticeIntegrator"].remove("massScale")  # as written before mass scaling existed
+    saved["layout"]["GoneEngine"] = ["dead"]
+    with open(state, "w") as f:
+        json.dump(saved, f)
+    O.run(50, True)
+    t = dcb.DCB(p)
+    with pytest.raises(ValueError, match=r"LatticeIntegrator \(\+massScale\).*GoneEngine|GoneEngine.*LatticeIntegrator \(\+massScale\)"):
+        runner.Checkpoint(t, runner.Recorder(t, quiet=True), prefix, every=0).load()
+    assert O.iter == 0  # the fresh scene, untouched

@@ -350,12 +350,65 @@ def _step_ended(step, timeout=None):
 RESUMABLE_CHANGES = ("target",)
 
 
+def scene_layout():
+    """{class name: its attribute names} for every class of the current scene's engines (and their
+    functors), materials, particles' shapes and states and the interactions' geometry and physics.
+    A binary scene file stores the attributes in this order without their names, so a plugin
+    whose classes have gained or lost an attribute since a checkpoint was written cannot read it
+    (``Checkpoint.load`` compares the layouts first)."""
+    from yade import wrapper
+    layout, seen = {}, set()
+
+    def visit(obj):
+        name = type(obj).__name__
+        if name in seen:
+            return
+        seen.add(name)
+        keys = list(type(obj)().dict())
+        layout[name] = keys
+        for key in keys:
+            value = getattr(obj, key, None)
+            for item in (value if isinstance(value, list) and value and isinstance(value[0], wrapper.Serializable)
+                         else [value]):
+                if isinstance(item, wrapper.Serializable):
+                    visit(item)
+
+    for obj in list(O.engines) + list(O.materials):
+        visit(obj)
+    for b in O.bodies:
+        if b is not None:
+            visit(b.shape), visit(b.state)
+    for i in O.interactions:
+        visit(i.geom), visit(i.phys)
+        break
+    return layout
+
+
+def _layout_changes(saved):
+    """The classes of a checkpoint's layout (``scene_layout``) this build does not have, or has
+    with other attributes, as text; empty if the build can read the checkpoint's scene file."""
+    from yade import wrapper
+    changes = []
+    for name, keys in sorted(saved.items()):
+        cls = getattr(wrapper, name, None)
+        if cls is None:
+            changes.append(f"{name} (not in this build)")
+            continue
+        now = list(cls().dict())
+        if now != keys:
+            added, removed = [k for k in now if k not in keys], [k for k in keys if k not in now]
+            what = ", ".join([f"+{k}" for k in added] + [f"-{k}" for k in removed]) or "attributes reordered"
+            changes.append(f"{name} ({what})")
+    return changes
+
+
 class Checkpoint:
     """Saves a run every *every* seconds of wall time so that it can be resumed (``resume``):
     PREFIX-checkpoint.bin.gz, the scene (particles, bonds and the bond engine's arrays, break
     record, engines, time step and time; binary, so that every double is kept), and
     PREFIX-checkpoint.json, the Python side (the recorder's rows, the test's own state such as
-    the MMB lever's rotation rate). Both are written by one PyRunner call, between two steps."""
+    the MMB lever's rotation rate) and the scene's class layout (``scene_layout``, checked before
+    loading). Both are written by one PyRunner call, between two steps."""
 
     def __init__(self, test, recorder, prefix, every=300.0, check=None, controller=None):
         self.test, self.recorder, self.prefix, self.check = test, recorder, prefix, check
@@ -377,7 +430,8 @@ class Checkpoint:
             json.dump(dict(iter=O.iter, rows=self.recorder.rows, test=self.test.checkpoint_state(),
                            tip_share=getattr(self.test, "eta", 1.0), tip_start=report.tip_start(self.test).tolist(),
                            params=asdict(self.test.p), check=self.check.state() if self.check else None,
-                           controller=self.controller.state() if self.controller else None), f)
+                           controller=self.controller.state() if self.controller else None,
+                           layout=scene_layout()), f)
         os.replace(scene + ".tmp.bin.gz", scene)
         os.replace(state + ".tmp", state)
 
@@ -422,6 +476,11 @@ class Checkpoint:
         if changed:
             raise ValueError(f"checkpoint: {state} was made with other parameters: {', '.join(changed)} "
                              "(only the target may change on resuming)")
+        changes = _layout_changes(saved.get("layout", {}))
+        if changes:
+            raise ValueError(f"checkpoint: {scene} was written by a build of the plugin whose classes differ from "
+                             f"this one's: {'; '.join(changes)} (attributes this build has +, the file's -); "
+                             "resume it with the checkout that wrote it, or start the run again")
         O.load(scene)
         if O.iter != saved["iter"]:
             raise ValueError(f"checkpoint: {scene} is at step {O.iter}, {state} at step {saved['iter']} (not a pair)")
