@@ -211,6 +211,56 @@ def test_the_hold_ends_when_its_check_finds_the_crack_caught_up_or_after_a_quiet
     assert c.hold_end == "quiet" and c.hold_until - start == period and not asked
 
 
+def test_a_rise_of_the_coefficient_waits_for_a_check_that_confirms_it():
+    """The calibration's rule (``LoadingController.calibrate``) on its own, over real steps of an
+    empty scene at epsilon 0.01: a check that would raise the coefficient leaves it as it was until
+    a second check, due a period of the loading mode later (here 200 steps), and the coefficient
+    then takes the smaller of the two measurements (one found on a crack's jump is not borne out);
+    a check below the coefficient changes nothing; a confirming check with a singular crack state
+    (nan) defers the confirmation by a period; no check calibrates during the hold."""
+    O.reset()
+    O.dt, O.engines = 1.0, []
+    period, eps = 200, 0.01
+
+    class Test:
+        def broken_counts(self):
+            return (3, 0)
+
+        def displacement(self):
+            return 1e-3
+
+    class Stub:  # the controller's state that calibrate reads
+        coefficient, pending, confirm_at, unconfirmed, calibrations = 5.0, None, None, 0, []
+        holding, hold_until, omega, test = False, None, 2 * math.pi / period, Test()
+        rows = [(k, 0, 0, 0, 0, eps) for k in range(0, 10000, 10)]
+        calibrate, confirm_due = control.LoadingController.calibrate, control.LoadingController.confirm_due
+        _defer, _period_steps = control.LoadingController._defer, control.LoadingController._period_steps
+
+        def _frequency(self):
+            return self.omega
+
+    c = Stub()
+    O.run(1000, True)
+    c.calibrate(dict(distance=0.03), 500)  # 3 per unit epsilon: below 5, nothing changes
+    assert (c.coefficient, c.pending) == (5.0, None)
+    c.calibrate(dict(distance=0.12), 500)  # 12: waits
+    assert c.coefficient == 5.0 and c.pending == pytest.approx(12) and c.confirm_at == pytest.approx(1200)
+    assert not c.confirm_due()
+    O.run(200, True)
+    assert c.confirm_due()
+    c.calibrate(dict(distance=math.nan), 500)  # a singular crack state: a period later
+    assert not c.confirm_due() and c.confirm_at == pytest.approx(1400) and c.coefficient == 5.0
+    O.run(200, True)
+    c.calibrate(dict(distance=-0.004), 500)  # not borne out: 0.4
+    assert (c.coefficient, c.pending, c.unconfirmed) == (5.0, None, 1)
+    c.calibrate(dict(distance=0.12), 500)
+    c.calibrate(dict(distance=0.09), 500)  # borne out: the smaller, 9
+    assert c.coefficient == pytest.approx(9) and c.pending is None and c.unconfirmed == 1
+    c.holding = True
+    c.calibrate(dict(distance=0.5), 500)
+    assert c.coefficient == pytest.approx(9) and c.pending is None
+
+
 @pytest.mark.slow
 def test_the_hold_at_the_crack_start_takes_the_crack_run_out_of_the_peak(tmp_path):
     """The short ELS toward 5% (its ``fast`` preset), with and without the hold at the crack's

@@ -28,7 +28,8 @@ proportion to it.
   ``tolerance / coefficient`` from then on, where *coefficient* is the ratio
   of the load's distance from quasi-static to epsilon, ``COEFFICIENT`` or the largest the run
   itself has measured: by a quasi-static check at the first step near failure (before the peak)
-  and at each of ``QuasiStaticCheck``'s later checks (``calibrate``);
+  and at each of ``QuasiStaticCheck``'s later checks, a rise confirmed by one more check a period
+  of the loading mode later (the smaller of the two: ``calibrate``);
 - before the interface nears failure the speed is at least the one it will have there: ``free``
   omega delta_near, delta_near the displacement at which the intact lattice's statics put the
   front's failure index at ``near`` or the first interface bond at 1, whichever comes first (the
@@ -112,6 +113,9 @@ class LoadingController:
         self.test, self.tolerance, self.near, self.free, self.update = test, tolerance, near, free, update
         self.period = period
         self.coefficient, self.calibrations = COEFFICIENT, []  # (displacement [mm], distance, epsilon, coefficient)
+        # a rise of the coefficient waiting for its confirming check (calibrate): the measured
+        # value, the step from which that check is due; rises the confirming check did not bear out
+        self.pending, self.confirm_at, self.unconfirmed = None, None, 0
         self.start_rate = test.rate
         self.v_max = 1e-3 * test.d / O.dt
         self.rows, self.was_near, self.epsilon = [], False, free
@@ -259,21 +263,49 @@ class LoadingController:
     def calibrate(self, check, window):
         """Learn from a quasi-static check (``delam.quasistatic.distance``'s dict *check*) made over
         the last *window* steps: omega is measured again (``_frequency``), and the coefficient
-        |distance| / epsilon (epsilon the median over those steps) if that is larger: the checks
-        scatter (a check that falls on a crack jump sees the arm's own relaxation), so the run
-        only ever slows down for them, and never speeds up on a check that found little inertia."""
-        self.omega, self.omega_at = self._frequency(), self.test.broken_counts()[0]
+        |distance| / epsilon (epsilon the median over those steps) if that is larger. The run only
+        ever slows down for its checks, never speeds up on one that found little inertia; but a
+        check that falls on a crack's jump sees the arm's own relaxation, which a slower speed
+        would not take away. So a rise waits for a second check one period of the loading mode
+        later (``confirm_due``; elsewhere in the crack's growth), and the coefficient takes the
+        smaller of the two measurements: a lag that the speed causes is there at both."""
         distance = float(check["distance"])
+        if not math.isfinite(distance):  # a crack state whose statics has a mechanism
+            self._defer()
+            return
+        self.omega, self.omega_at = self._frequency(), self.test.broken_counts()[0]
         start = O.iter - window
         if self.holding or (self.hold_until is not None and start < self.hold_until):
+            self._defer()
             return  # the hold's relaxation, not the cost of a speed
         recent = [row[5] for row in self.rows if row[0] >= start]
-        if not recent or not math.isfinite(distance):
+        if not recent:
+            self._defer()
             return
         eps = float(np.median(recent))
         measured = abs(distance) / eps
-        self.coefficient = max(measured, self.coefficient)
+        if self.pending is None and measured > self.coefficient:
+            self.pending, self.confirm_at = measured, O.iter + self._period_steps()
+        else:
+            if self.pending is not None:
+                confirmed = min(measured, self.pending)
+                self.unconfirmed += confirmed <= self.coefficient
+                measured, self.pending, self.confirm_at = confirmed, None, None
+            self.coefficient = max(measured, self.coefficient)
         self.calibrations.append((self.test.displacement() * 1e3, distance, eps, self.coefficient))
+
+    def confirm_due(self):
+        """Whether the check that confirms a rise of the coefficient (``calibrate``) is due now."""
+        return self.pending is not None and not self.holding and O.iter >= self.confirm_at
+
+    def _period_steps(self):
+        """One period of the loading mode, 2 pi / omega [steps]."""
+        return 2 * math.pi / self.omega / O.dt
+
+    def _defer(self):
+        """A confirming check that could not be used: the next one a period later."""
+        if self.pending is not None:
+            self.confirm_at = O.iter + self._period_steps()
 
     # --- checkpoints and outputs -------------------------------------------------------------
     def state(self):
@@ -283,7 +315,8 @@ class LoadingController:
                     omega=self.omega, omega_at=self.omega_at, free_rate=self.free_rate,
                     holding=self.holding, hold_from=self.hold_from, hold_until=self.hold_until,
                     hold_count=self.hold_count, hold_break=self.hold_break, hold_checked=self.hold_checked,
-                    hold_end=self.hold_end)
+                    hold_end=self.hold_end, pending=self.pending, confirm_at=self.confirm_at,
+                    unconfirmed=self.unconfirmed)
 
     def restore(self, state):
         """Continue from a checkpoint's *state*."""
@@ -292,7 +325,8 @@ class LoadingController:
                      for r in state["rows"]]
         self.calibrations = [tuple(c) for c in state["calibrations"]]
         for key in ("coefficient", "was_near", "start_rate", "epsilon", "omega", "omega_at", "free_rate",
-                    "holding", "hold_from", "hold_until", "hold_count", "hold_break", "hold_checked", "hold_end"):
+                    "holding", "hold_from", "hold_until", "hold_count", "hold_break", "hold_checked", "hold_end",
+                    "pending", "confirm_at", "unconfirmed"):
             setattr(self, key, state.get(key, getattr(self, key)))
         if self.holding and self.hold_checked is None:  # a checkpoint made in a hold before its checks: from its start
             self.hold_checked = self.hold_from
@@ -302,7 +336,8 @@ class LoadingController:
         ``coefficient`` (the last measured distance per unit epsilon) [-], ``epsilon`` (at the end)
         [-], ``rate_swings`` (how often the speed turned between rising and falling after a
         change of more than 10%: ``swings``) [-], ``calibrations`` (quasi-static checks it
-        learnt from) [-], ``hold_steps`` (steps of the hold at the crack's start, nan if none) [-],
+        learnt from) [-], ``unconfirmed`` (rises of the coefficient its confirming check did not
+        bear out, ``calibrate``) [-], ``hold_steps`` (steps of the hold at the crack's start, nan if none) [-],
         ``hold_end`` (why it ended: ``quiet``, ``caught up``, ``cap``; None if it did not),
         ``hold_checks`` (the quasi-static checks made in it) [-], and ``rate_near`` and
         ``fixed_steps`` (``fixed_equivalent``)."""
@@ -311,7 +346,7 @@ class LoadingController:
             if self.hold_from is not None else math.nan
         return dict(controlled=True, rate_min=float(rates.min()), rate_max=float(rates.max()),
                     coefficient=self.coefficient, epsilon=self.epsilon, rate_swings=len(swings(rates)),
-                    calibrations=len(self.calibrations), hold_steps=float(held), hold_end=self.hold_end,
+                    calibrations=len(self.calibrations), unconfirmed=self.unconfirmed, hold_steps=float(held), hold_end=self.hold_end,
                     hold_checks=sum(1 for r in self.rows if math.isfinite(r[10])), **self.fixed_equivalent())
 
     def fixed_equivalent(self):

@@ -169,8 +169,9 @@ class QuasiStaticCheck:
         return float(load.mean() * self.test.displacement() * 1e3 / disp.mean())
 
     def sample(self):
-        """Check now if the run is just past its peak or at the next check's displacement
-        (the Recorder calls it after each row)."""
+        """Check now if the run is just past its peak or at the next check's displacement, or
+        make the controller's confirming check (``LoadingController.confirm_due``: no row; it
+        waits for a window as a check does) (the Recorder calls it after each row)."""
         rows, median = self.recorder.rows, report.SMOOTHING_WINDOW
         if len(rows) < median:
             return
@@ -180,7 +181,9 @@ class QuasiStaticCheck:
         self.past_peak = self.next is None and (
             self.past_peak or (load < (1 - self.drop) * self.highest and self.test.broken_counts()[0] > 0))
         due = self.past_peak or (self.next is not None and d >= self.next - 1e-9 and len(self.rows) <= self.after)
-        if not due:
+        # the controller's check that confirms a rise of its coefficient: no row, it only calibrates
+        confirm = not due and self.controller is not None and self.controller.confirm_due()
+        if not (due or confirm):
             self.waited = 0
             return
         # A primary break within the window: its mean would mix the loads before and after it,
@@ -209,6 +212,9 @@ class QuasiStaticCheck:
             if same >= least:
                 window = same
         self.waited = 0
+        if confirm:
+            self.measure(self.averaged_load(window), window)
+            return
         if not self.check(self.averaged_load(window), window):
             return  # the statics of this crack state is singular: retried at the next sample
         if self.next is None:
@@ -233,7 +239,7 @@ class QuasiStaticCheck:
         if window is None:
             window = min(self.window(), len(self.recorder.rows))
         out = self.distance_now(load, window)
-        if self.controller is not None and math.isfinite(out["distance"]):
+        if self.controller is not None:
             self.controller.calibrate(out, window * self.recorder.interval)
         return out
 
