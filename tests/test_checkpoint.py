@@ -1,6 +1,7 @@
 """Long runs survive: a run resumed from its checkpoint gives the same curve and the same breaks
 as one that was never stopped, and SIGINT/SIGTERM stop a run with its outputs written; a run
 tells where its wall time went."""
+import gzip
 import json
 import os
 import signal
@@ -222,3 +223,13 @@ def test_a_checkpoint_from_a_build_with_other_classes_is_refused_naming_them(tmp
     with pytest.raises(ValueError, match=r"LatticeIntegrator \(\+massScale\).*GoneEngine|GoneEngine.*LatticeIntegrator \(\+massScale\)"):
         runner.Checkpoint(t, runner.Recorder(t, quiet=True), prefix, every=0).load()
     assert O.iter == 0  # the fresh scene, untouched
+    # a layout the JSON cannot show (a hidden attribute): the scene file itself fails, named
+    ckpt.save()
+    scene = prefix + "-checkpoint.bin.gz"
+    with gzip.open(scene) as f:
+        data = f.read()
+    with gzip.open(scene, "wb") as f:
+        f.write(data[:300] + bytes(8) + data[300:])  # as an attribute more near the start would
+    t = dcb.DCB(p)
+    with pytest.raises(ValueError, match="cannot be read by this build"):
+        runner.Checkpoint(t, runner.Recorder(t, quiet=True), prefix, every=0).load()

@@ -356,12 +356,18 @@ def _step_ended(step, timeout=None):
 RESUMABLE_CHANGES = ("target",)
 
 
+#: The lists of objects in the scene's classes (a dispatcher's functors, the bond engine's roles,
+#: a property); their other lists hold numbers.
+_OBJECT_LISTS = ("functors", "roles")
+
+
 def scene_layout():
     """{class name: its attribute names} for every class of the current scene's engines (and their
     functors), materials, particles' shapes and states and the interactions' geometry and physics.
     A binary scene file stores the attributes in this order without their names, so a plugin
     whose classes have gained or lost an attribute since a checkpoint was written cannot read it
-    (``Checkpoint.load`` compares the layouts first)."""
+    (``Checkpoint.load`` compares the layouts first). Hidden attributes (``Attr::hidden``) are
+    not listed: a change to one shows only when the scene file fails to load."""
     from yade import wrapper
     layout, seen = {}, set()
 
@@ -370,13 +376,16 @@ def scene_layout():
         if name in seen:
             return
         seen.add(name)
-        keys = list(type(obj)().dict())
-        layout[name] = keys
-        for key in keys:
-            value = getattr(obj, key, None)
-            for item in (value if isinstance(value, list) and value and isinstance(value[0], wrapper.Serializable)
-                         else [value]):
-                if isinstance(item, wrapper.Serializable):
+        fresh = type(obj)().dict()
+        layout[name] = list(fresh)
+        for key in _OBJECT_LISTS:
+            for item in getattr(obj, key, None) or []:
+                visit(item)
+        for key, value in fresh.items():
+            # only what may hold an object: reading a bond engine's array copies millions of numbers
+            if key not in _OBJECT_LISTS and (value is None or isinstance(value, wrapper.Serializable)):
+                item = getattr(obj, key)
+                if item is not None:
                     visit(item)
 
     for obj in list(O.engines) + list(O.materials):
@@ -487,7 +496,12 @@ class Checkpoint:
             raise ValueError(f"checkpoint: {scene} was written by a build of the plugin whose classes differ from "
                              f"this one's: {'; '.join(changes)} (attributes this build has +, the file's -); "
                              "resume it with the checkout that wrote it, or start the run again")
-        O.load(scene)
+        try:
+            O.load(scene)
+        except (RuntimeError, MemoryError) as err:  # a layout it cannot read: "unregistered class", a size misread
+            raise ValueError(f"checkpoint: {scene} cannot be read by this build of the plugin "
+                             f"({type(err).__name__}: {err}); resume it "
+                             "with the checkout that wrote it, or start the run again") from err
         if O.iter != saved["iter"]:
             raise ValueError(f"checkpoint: {scene} is at step {O.iter}, {state} at step {saved['iter']} (not a pair)")
         self.recorder.rows = [tuple(r) for r in saved["rows"]]
