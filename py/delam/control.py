@@ -160,19 +160,14 @@ class LoadingController:
         rotations from their reference state, ``State.displ`` and ``State.rot``, storing
         U = P delta / 2 / scale): the statics of a broken lattice leave the DOFs that lost their
         bonds undetermined, the run does not."""
-        from delam import quasistatic, statics
+        from delam import quasistatic
         t = self.test
         strain = 0.5 * t.load() * t.displacement() / t.scale
         if strain <= 0:
             return quasistatic.loading_frequency(t)
-        states = [b.state for b in O.bodies]
-        mass = np.array([s.mass for s in states])
-        inertia = np.array([tuple(s.inertia) for s in states])
-        displ = np.array([tuple(s.displ()) for s in states])
-        rot = np.array([tuple(s.rot()) for s in states])
-        scale = statics.mass_scale()  # the integrator's inertia per axis (x 1 exactly without scaling)
-        modal = float(np.sum(mass * np.sum(scale * displ ** 2, axis=1)) + np.sum(inertia * rot ** 2))
-        return math.sqrt(2 * strain / modal) if modal > 0 else self.omega
+        field = np.array([tuple(b.state.displ()) + tuple(b.state.rot()) for b in O.bodies])
+        omega = quasistatic.rayleigh(field, strain)  # with the integrator's inertia per axis
+        return omega if math.isfinite(omega) else self.omega
 
     # --- what it measures --------------------------------------------------------------------
     def ratio(self):
