@@ -439,6 +439,43 @@ def test_the_statics_of_a_check_are_stiffened_as_the_beam_by_its_elastica(monkey
     assert out["failure_index"] > 1 and out["distance"] == pytest.approx(math.sqrt(out["failure_index"]) - 1, rel=1e-9)
 
 
+@pytest.mark.slow
+def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
+    """A short ELS (2 layers, L = 50 mm; ``tests/test_control.py``'s) run past its peak at
+    `fast`, its crack grown, then held: the load line stopped, no bond let break (the
+    interface's energies a million times larger), the particles damped to rest. At rest the DEM
+    carries the load its crack state carries quasi-statically at that displacement, with the
+    beam's rotations as they are: the check's static load (``quasistatic.distance``, linear
+    statics about the positions now) is within 0.75% of it. With the elastica's factor applied
+    on top of the deformed statics (counted twice) it read 1.3% above the rest load here."""
+    from yade import utils
+    from yade.wrapper import PyRunner
+    from delam import engines
+    p = els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022,
+                   interval=100, tolerance=0.04, target=3.2e-3)
+    test, _, _ = runner.run_test(p, els.ELS, prefix=str(tmp_path / "els"), quiet=True, checkpoint=0)
+    assert test.broken_counts()[0] > 4  # the crack has grown
+    for i in test.loaded:
+        O.bodies[i].state.vel = (0, 0, 0)
+    for e in O.engines:
+        if isinstance(e, PyRunner):
+            e.dead = True
+    roles = [test.lam.roles[name] for name in test.lam.breakable_pairs]
+    for r in roles:
+        r.GIc, r.GIIc = r.GIc * 1e6, r.GIIc * 1e6
+    engines.integrator().damping = 0.8
+    O.run(20000, True)
+    rest = test.load()
+    O.run(2000, True)
+    assert test.load() == pytest.approx(rest, rel=1e-5)  # at rest
+    assert utils.kineticEnergy() < 1e-9 * rest * test.displacement()
+    for r in roles:
+        r.GIc, r.GIIc = r.GIc / 1e6, r.GIIc / 1e6
+    check = quasistatic.distance(test, rest)
+    assert quasistatic.geometric_stiffening(test, check["displacement"]) > 1.005  # the factor would matter
+    assert check["static"] == pytest.approx(rest, rel=0.0075)
+
+
 def test_a_crack_that_ran_ahead_is_measured_against_the_state_the_limit_stops_at(monkeypatch):
     """A short DCB's quasi-static break sequence (``break_sequence``: each state's critical opening,
     the scale) cut at three primary breaks p0 < p1 < p2, and an opening d between the scales of

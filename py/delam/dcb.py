@@ -478,6 +478,13 @@ class DCB:
         """Opening of the two load points since the start [m]."""
         return self._gap() - self.gap0
 
+    def carried_displacement(self):
+        """The load-point displacement [m] the bodies' positions carry now: ``displacement``, which
+        a caller may stand in for with another displacement to ask the statics about (the static
+        loads' geometric stiffening is that of the displacement the positions do not carry,
+        ``quasistatic.distance``)."""
+        return self._gap() - self.gap0
+
     def load(self):
         """Force pulling the arms apart [N], for the specimen's width."""
         a, b = self.load_lines

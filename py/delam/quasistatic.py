@@ -320,11 +320,15 @@ def distance(test, load, span=0.0):
       in displacement the load would turn into a large one (the limit's peak against the run's
       post-peak load).
 
-    - The DEM turns its beams' rotations as they are, linear statics does not: the static loads
-      are stiffened by the test's elastica at this displacement (``geometric_stiffening``: ELS,
-      FRMM; 1 for the others), as the summary's comparison with the limit is (``delam.report``).
-      Else a check of an ELS or FRMM past its peak counts the beam's geometric stiffening as
-      distance, which no slower loading takes away.
+    - The DEM turns its beams' rotations as they are. The statics are linearised about the
+      bodies' positions now, and a stiffness assembled on the deformed beam carries its geometric
+      stiffening already: an ELS or FRMM brought to rest in its crack state, the load line held
+      and no bond let break, carries within about 1% of these statics, and 1.3-3.2% less than
+      them times the elastica's factor on top (doc/results.md, "The checks' statics against the
+      DEM at rest"). So the static loads are stiffened only for the displacement the positions
+      do not carry (``geometric_stiffening`` at this displacement over that at
+      ``carried_displacement``: 1 in a run, the elastica's factor for statics of an undeformed
+      scene asked about a displacement; 1 for tests without an elastica).
 
     Returns a dict: ``displacement`` [mm], ``load``, ``static`` (the static load of the run's
     crack state), ``reference`` (the load the distance is against) [N], ``failure_index`` (F of
@@ -362,7 +366,7 @@ def distance(test, load, span=0.0):
     if not energy > 0:  # K u = f singular: the broken bonds left a mechanism in the linear lattice
         return dict(displacement=d, load=load, static=math.nan, reference=math.nan, failure_index=math.nan,
                     restored=0, distance=math.nan, frequency=math.nan)
-    g = geometric_stiffening(test, d)
+    g = geometric_stiffening(test, d) / geometric_stiffening(test, test.carried_displacement() * 1e3)
     static = per_mm * d * g
     reference, undone = static / math.sqrt(max(index, 1.0)), 0
     j, after, reached = 1, None, index
