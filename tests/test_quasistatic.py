@@ -423,9 +423,11 @@ def test_a_crack_that_lags_is_measured_against_the_load_at_which_it_became_criti
 
 
 def test_the_statics_of_a_check_are_stiffened_as_the_beam_by_its_elastica(monkeypatch):
-    """A short ELS (2 layers, L = 50 mm) at 4 mm of deflection with no bond broken, carrying its
-    linear static load times its elastica's stiffening (``ELS.geometric_stiffening``, more than
-    1% there): the check's static load is the linear one times that factor, and the distance is
+    """A short ELS (2 layers, L = 50 mm), its scene undeformed, asked about 4 mm of deflection with
+    no bond broken, carrying its linear static load times its elastica's stiffening
+    (``ELS.geometric_stiffening``, more than 1% there): the positions carry none of that
+    deflection, so the check's static load is the linear one times that factor (in a run, whose
+    positions carry it, the factor is 1: the test below), and the distance is
     then only the crack's lag (the state became critical at 1/sqrt(F) of that load, the test
     above); a DCB's static load (no elastica) is the linear one."""
     t = els.ELS(els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022))
@@ -448,29 +450,16 @@ def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
     beam's rotations as they are: the check's static load (``quasistatic.distance``, linear
     statics about the positions now) is within 0.75% of it. With the elastica's factor applied
     on top of the deformed statics (counted twice) it read 1.3% above the rest load here."""
-    from yade import utils
-    from yade.wrapper import PyRunner
-    from delam import engines
     p = els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022,
                    interval=100, tolerance=0.04, target=3.2e-3)
     test, _, _ = runner.run_test(p, els.ELS, prefix=str(tmp_path / "els"), quiet=True, checkpoint=0)
     assert test.broken_counts()[0] > 4  # the crack has grown
-    for i in test.loaded:
-        O.bodies[i].state.vel = (0, 0, 0)
-    for e in O.engines:
-        if isinstance(e, PyRunner):
-            e.dead = True
-    roles = [test.lam.roles[name] for name in test.lam.breakable_pairs]
-    for r in roles:
-        r.GIc, r.GIIc = r.GIc * 1e6, r.GIIc * 1e6
-    engines.integrator().damping = 0.8
-    O.run(20000, True)
-    rest = test.load()
-    O.run(2000, True)
-    assert test.load() == pytest.approx(rest, rel=1e-5)  # at rest
-    assert utils.kineticEnergy() < 1e-9 * rest * test.displacement()
-    for r in roles:
-        r.GIc, r.GIIc = r.GIc / 1e6, r.GIIc / 1e6
+    energies, broken = [(r.GIc, r.GIIc) for r in test.lam.roles.values()], test.broken_counts()
+    at = quasistatic.rest(test)
+    rest = at["load"]
+    assert at["kinetic"] < 1e-9 * rest * at["displacement"] * 1e-3  # at rest
+    assert [(r.GIc, r.GIIc) for r in test.lam.roles.values()] == energies  # restored
+    assert test.broken_counts() == broken  # in the run's crack state
     check = quasistatic.distance(test, rest)
     assert quasistatic.geometric_stiffening(test, check["displacement"]) > 1.005  # the factor would matter
     assert check["static"] == pytest.approx(rest, rel=0.0075)

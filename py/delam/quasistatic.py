@@ -384,6 +384,57 @@ def distance(test, load, span=0.0):
                 frequency=rayleigh(u, energy))
 
 
+#: Factor on the interface's fracture energies while ``rest`` holds the crack state: no bond
+#: reaches its failure index then (it falls by this factor), and the energies are restored after.
+REST_TOUGHENING = 1e6
+
+
+def rest(test, damping=0.8, steps=20000, tol=1e-5, max_steps=400000):
+    """Bring the DEM scene of *test* to rest in its crack state and return what it carries there:
+    the load line stopped where it is, the runners stopped (recorder, controller, checks), no
+    interface bond let break (its fracture energies ``REST_TOUGHENING`` times larger while it
+    runs; the test's own controllers, the MMB's lever, go on), the particles damped (local
+    damping *damping*) over *steps* steps at a time until the
+    load changes by less than *tol* of itself over a tenth of them (at most *max_steps*). That is
+    the load the lattice carries quasi-statically in that crack state at that displacement, with
+    its geometry as the DEM has it (the beams' rotations, the crack faces' contacts): what a
+    quasi-static check (``distance``) estimates by linear statics. The scene does not go on as
+    the run would (the run's PyRunners stay dead and its load line still): a diagnostic at the
+    end of a run. Returns a dict: ``displacement`` [mm], ``load`` [N], ``steps`` [-] and
+    ``kinetic`` (the kinetic energy left [J])."""
+    from yade import utils
+    from yade.wrapper import PyRunner
+    test.rate = 0.0  # the MMB's lever sets its pins' velocities from it every step
+    for i in test.loaded:
+        O.bodies[i].state.vel = (0, 0, 0)
+    own = {c.label for c in test.controllers}  # the test's own (the MMB's lever), which must go on
+    for e in O.engines:
+        if isinstance(e, PyRunner) and e.label not in own:
+            e.dead = True
+    roles = [test.lam.roles[name] for name in test.lam.breakable_pairs]
+    before = [(r.GIc, r.GIIc) for r in roles]
+    integrator = engines.integrator()
+    held_damping, start = integrator.damping, O.iter
+    try:
+        for r in roles:
+            r.GIc, r.GIIc = r.GIc * REST_TOUGHENING, r.GIIc * REST_TOUGHENING
+        integrator.damping = damping
+        load = math.nan
+        while O.iter - start < max_steps:
+            O.run(steps, True)
+            last = test.load()
+            O.run(max(1, steps // 10), True)
+            load = test.load()
+            if abs(load - last) <= tol * abs(load):
+                break
+    finally:
+        for r, (gi, gii) in zip(roles, before):
+            r.GIc, r.GIIc = gi, gii
+        integrator.damping = held_damping
+    return dict(displacement=test.displacement() * 1e3, load=load, steps=O.iter - start,
+                kinetic=utils.kineticEnergy())
+
+
 def geometric_stiffening(test, displacement):
     """The factor on a linear static load of *test* at the load-point *displacement* [mm] for
     its beam's geometric stiffening (the test's ``geometric_stiffening``, the elastica: ELS, FRMM),
