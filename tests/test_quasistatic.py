@@ -465,6 +465,18 @@ def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
     assert check["static"] == pytest.approx(rest, rel=0.0075)
 
 
+@pytest.mark.parametrize("kw,name", [(dict(damping=1.0), "damping"), (dict(damping=math.nan), "damping"),
+                                     (dict(steps=0), "steps"), (dict(steps=10, max_steps=5), "steps"),
+                                     (dict(tol=0.0), "tol")])
+def test_rest_refuses_settings_that_cannot_bring_a_scene_to_rest(kw, name):
+    """``quasistatic.rest`` names the bad setting before it touches the scene."""
+    t = dcb.DCB(dcb.params("fast", length=0.03, a0=0.01, layers=2, model_width=1.62e-3))
+    velocity = tuple(O.bodies[t.loaded[0]].state.vel)
+    with pytest.raises(ValueError, match=name):
+        quasistatic.rest(t, **kw)
+    assert tuple(O.bodies[t.loaded[0]].state.vel) == velocity and t.rate > 0
+
+
 def test_a_crack_that_ran_ahead_is_measured_against_the_state_the_limit_stops_at(monkeypatch):
     """A short DCB's quasi-static break sequence (``break_sequence``: each state's critical opening,
     the scale) cut at three primary breaks p0 < p1 < p2, and an opening d between the scales of

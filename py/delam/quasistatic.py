@@ -323,7 +323,7 @@ def distance(test, load, span=0.0):
     - The DEM turns its beams' rotations as they are. The statics are linearised about the
       bodies' positions now, and a stiffness assembled on the deformed beam carries its geometric
       stiffening already: an ELS or FRMM brought to rest in its crack state, the load line held
-      and no bond let break, carries within about 1% of these statics, and 1.3-3.2% less than
+      and no bond let break, carries within 1-2% of these statics, and 1.3-5.6% less than
       them times the elastica's factor on top (doc/results.md, "The checks' statics against the
       DEM at rest"). So the static loads are stiffened only for the displacement the positions
       do not carry (``geometric_stiffening`` at this displacement over that at
@@ -404,6 +404,13 @@ def rest(test, damping=0.8, steps=20000, tol=1e-5, max_steps=400000):
     ``kinetic`` (the kinetic energy left [J])."""
     from yade import utils
     from yade.wrapper import PyRunner
+    if not 0 <= damping < 1:
+        raise ValueError(f"rest: damping must be in [0, 1), got {damping!r}")
+    if not (int(steps) == steps and steps > 0 and max_steps >= steps):
+        raise ValueError(f"rest: steps must be a positive integer at most max_steps, got steps={steps!r}, "
+                         f"max_steps={max_steps!r}")
+    if not tol > 0:
+        raise ValueError(f"rest: tol must be positive, got {tol!r}")
     test.rate = 0.0  # the MMB's lever sets its pins' velocities from it every step
     for i in test.loaded:
         O.bodies[i].state.vel = (0, 0, 0)
@@ -421,9 +428,9 @@ def rest(test, damping=0.8, steps=20000, tol=1e-5, max_steps=400000):
         integrator.damping = damping
         load = math.nan
         while O.iter - start < max_steps:
-            O.run(steps, True)
+            O.run(int(steps), True)
             last = test.load()
-            O.run(max(1, steps // 10), True)
+            O.run(max(1, int(steps) // 10), True)
             load = test.load()
             if abs(load - last) <= tol * abs(load):
                 break
