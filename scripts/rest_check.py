@@ -16,6 +16,8 @@ table row per run; OUT-rest.json holds the numbers.
 import json
 import sys
 
+import numpy as np
+
 from delam import quasistatic, runner, statics
 
 from_argv = next((a for a in sys.argv[1:] if a in runner.tests()), "ELS")
@@ -31,25 +33,12 @@ class Held(cls):
         self.initial_positions = statics.positions()
 
 
-def about_initial(test, load):
-    """``quasistatic.distance`` with the statics linearised about the initial positions, times
-    the elastica at the displacement (the positions carry none of it)."""
-    keep, carried = statics.positions, test.carried_displacement
-    statics.positions = lambda ids=None: test.initial_positions.copy() if ids is None else keep(ids)
-    test.carried_displacement = lambda: 0.0
-    try:
-        return quasistatic.distance(test, load)
-    finally:
-        statics.positions = keep
-        del test.carried_displacement
-
-
-test, table, summary = runner.run_test(p, Held, prefix=out, quiet=True, checkpoint=0)
-rows = [r.split(",") for r in open(out + "-quasistatic.csv").read().split("\n")[1:] if r]
-last = dict(zip(runner.QuasiStaticCheck.COLUMNS, map(float, rows[-1]))) if rows else None
+test, _, summary = runner.run_test(p, Held, prefix=out, quiet=True, checkpoint=0)
+rows = np.loadtxt(out + "-quasistatic.csv", delimiter=",", skiprows=1, ndmin=2)
+last = dict(zip(runner.QuasiStaticCheck.COLUMNS, rows[-1])) if len(rows) else None
 at = quasistatic.rest(test)
 deformed = quasistatic.distance(test, at["load"])
-initial = about_initial(test, at["load"])
+initial = quasistatic.distance(test, at["load"], pos=test.initial_positions)  # times the whole elastica
 g = quasistatic.geometric_stiffening(test, at["displacement"])
 result = dict(test=name, steps=summary["steps"], rest=at, static_deformed=deformed["static"],
               static_initial=initial["static"], stiffening=g, last_check=last,
@@ -61,7 +50,7 @@ print("| test | at [mm] | rest load [N] | check's statics (deformed) vs rest | i
       "| elastica | run's averaged load vs rest | run's last check |")
 print("|---|---|---|---|---|---|---|---|")
 run_vs = pct(last["load"], at["load"]) if last and abs(last["displacement"] - at["displacement"]) < 1e-3 else "n/a"
+checked = f"{100 * last['distance']:+.1f}%" if last else "n/a"
 print(f"| {name} | {at['displacement']:.3f} | {at['load']:.2f} | {pct(deformed['static'], at['load'])} "
-      f"| {pct(initial['static'], at['load'])} | {g:.4f} | {run_vs} "
-      f"| {100 * last['distance']:+.1f}% |" if last else "| n/a |")
+      f"| {pct(initial['static'], at['load'])} | {g:.4f} | {run_vs} | {checked} |")
 print(f"wrote {out}-rest.json ({at['steps']} steps to rest)")

@@ -449,7 +449,7 @@ def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
     carries the load its crack state carries quasi-statically at that displacement, with the
     beam's rotations as they are: the check's static load (``quasistatic.distance``, linear
     statics about the positions now) is within 0.75% of it. With the elastica's factor applied
-    on top of the deformed statics (counted twice) it read 1.3% above the rest load here."""
+    on top of the deformed statics (counted twice) it read above that bound."""
     p = els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022,
                    interval=100, tolerance=0.04, target=3.2e-3)
     test, _, _ = runner.run_test(p, els.ELS, prefix=str(tmp_path / "els"), quiet=True, checkpoint=0)
@@ -467,6 +467,7 @@ def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
 
 @pytest.mark.parametrize("kw,name", [(dict(damping=1.0), "damping"), (dict(damping=math.nan), "damping"),
                                      (dict(steps=0), "steps"), (dict(steps=10, max_steps=5), "steps"),
+                                     (dict(steps=math.nan), "steps"),
                                      (dict(tol=0.0), "tol")])
 def test_rest_refuses_settings_that_cannot_bring_a_scene_to_rest(kw, name):
     """``quasistatic.rest`` names the bad setting before it touches the scene."""

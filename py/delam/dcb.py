@@ -478,12 +478,11 @@ class DCB:
         """Opening of the two load points since the start [m]."""
         return self._gap() - self.gap0
 
-    def carried_displacement(self):
-        """The load-point displacement [m] the bodies' positions carry now: ``displacement``, which
-        a caller may stand in for with another displacement to ask the statics about (the static
-        loads' geometric stiffening is that of the displacement the positions do not carry,
-        ``quasistatic.distance``)."""
-        return self._gap() - self.gap0
+    def displacement_of(self, pos):
+        """The load-point displacement [m] that the positions *pos* [m] (N x 3, row = body id)
+        carry: ``displacement`` for the bodies' positions now, summed in the same order."""
+        (a, b), z = self.load_lines, lambda ids: sum(pos[i, 2] for i in ids)
+        return self.gap_of(z(a), len(a), z(b), len(b)) - self.gap0
 
     def load(self):
         """Force pulling the arms apart [N], for the specimen's width."""

@@ -287,7 +287,7 @@ def displacement_control(rows):
     return rows[new, 0], rows[new, 1]
 
 
-def distance(test, load, span=0.0):
+def distance(test, load, span=0.0, pos=None):
     """How far a DEM run of *test* is from quasi-static at its current state: its *load* [N]
     against the load its lattice carries quasi-statically at the same load-point displacement,
     estimated by linear statics of the run's crack state (the bonds broken so far, with the
@@ -321,14 +321,14 @@ def distance(test, load, span=0.0):
       post-peak load).
 
     - The DEM turns its beams' rotations as they are. The statics are linearised about the
-      bodies' positions now, and a stiffness assembled on the deformed beam carries its geometric
-      stiffening already: an ELS or FRMM brought to rest in its crack state, the load line held
-      and no bond let break, carries within 1-2% of these statics, and 1.3-5.6% less than
+      positions *pos* [m] (N x 3; the bodies' positions now if None), and a stiffness assembled
+      on the deformed beam carries its geometric stiffening already: an ELS or FRMM brought to
+      rest in its crack state (``rest``) carries close to these statics, and clearly less than
       them times the elastica's factor on top (doc/results.md, "The checks' statics against the
       DEM at rest"). So the static loads are stiffened only for the displacement the positions
-      do not carry (``geometric_stiffening`` at this displacement over that at
-      ``carried_displacement``: 1 in a run, the elastica's factor for statics of an undeformed
-      scene asked about a displacement; 1 for tests without an elastica).
+      do not carry (``geometric_stiffening`` at this displacement over that at the displacement
+      of *pos*, ``displacement_of``: 1 in a run, the elastica's factor for the undeformed
+      positions; 1 for tests without an elastica).
 
     Returns a dict: ``displacement`` [mm], ``load``, ``static`` (the static load of the run's
     crack state), ``reference`` (the load the distance is against) [N], ``failure_index`` (F of
@@ -337,7 +337,7 @@ def distance(test, load, span=0.0):
     nan where the statics is singular (the broken bonds left the linear lattice a mechanism: its
     strain energy of the 1 mm move comes out <= 0)."""
     d = test.displacement() * 1e3
-    pos = statics.positions()
+    pos = statics.positions() if pos is None else pos
     table = statics.bond_table(pos)
     broken, when = run_broken(test, pos)
     k = statics.assemble(table, pos=pos)
@@ -366,7 +366,7 @@ def distance(test, load, span=0.0):
     if not energy > 0:  # K u = f singular: the broken bonds left a mechanism in the linear lattice
         return dict(displacement=d, load=load, static=math.nan, reference=math.nan, failure_index=math.nan,
                     restored=0, distance=math.nan, frequency=math.nan)
-    g = geometric_stiffening(test, d) / geometric_stiffening(test, test.carried_displacement() * 1e3)
+    g = geometric_stiffening(test, d) / geometric_stiffening(test, test.displacement_of(pos) * 1e3)
     static = per_mm * d * g
     reference, undone = static / math.sqrt(max(index, 1.0)), 0
     j, after, reached = 1, None, index
@@ -406,14 +406,12 @@ def rest(test, damping=0.8, steps=20000, tol=1e-5, max_steps=400000):
     from yade.wrapper import PyRunner
     if not 0 <= damping < 1:
         raise ValueError(f"rest: damping must be in [0, 1), got {damping!r}")
-    if not (int(steps) == steps and steps > 0 and max_steps >= steps):
+    if not (steps > 0 and float(steps).is_integer() and max_steps >= steps):
         raise ValueError(f"rest: steps must be a positive integer at most max_steps, got steps={steps!r}, "
                          f"max_steps={max_steps!r}")
     if not tol > 0:
         raise ValueError(f"rest: tol must be positive, got {tol!r}")
-    test.rate = 0.0  # the MMB's lever sets its pins' velocities from it every step
-    for i in test.loaded:
-        O.bodies[i].state.vel = (0, 0, 0)
+    test._change_rate(0.0)  # the load lines stopped (the MMB's lever: its load point's rate)
     own = {c.label for c in test.controllers}  # the test's own (the MMB's lever), which must go on
     for e in O.engines:
         if isinstance(e, PyRunner) and e.label not in own:
