@@ -178,19 +178,9 @@ class LoadingController:
         return math.sqrt(t.kinetic_energy() / strain) if strain > 0 else math.inf
 
     def failure_index(self):
-        """The largest failure index of the crack front's intact bonds in the last step [-], over the
-        bond engine's bonds (``ParallelBondEngine.maxFailureIndexByRole``) and the law functor's
-        (``Law2_ScGeom_ParallelBondPhys_Brittle.maxFailureIndexByRoleId``: the bonds where crack
-        faces may touch, which the tests with contact leave to the InteractionLoop)."""
-        from delam import packing
-        t, values = self.test, [0.0]
-        engine = t.engine
-        if engine is not None:
-            by_role = engine.maxFailureIndexByRole
-            values += [by_role[k] for k, r in enumerate(engine.roles) if r.name in t.front_roles and k < len(by_role)]
-        by_id = t.lam.law.maxFailureIndexByRoleId
-        values += [by_id[packing.ROLE_IDS[name]] for name in t.front_roles]
-        return max(values)
+        """The largest failure index of the crack front's intact bonds in the last step [-]
+        (``front_index``)."""
+        return front_index(self.test)
 
     def target(self):
         """The epsilon aimed at now: ``free`` before the interface nears failure, ``tolerance /
@@ -365,6 +355,23 @@ class LoadingController:
         np.savetxt(path, np.array(self.rows, float).reshape(-1, len(self.COLUMNS)), delimiter=",",
                    header=header, comments="", fmt="%.9g")
         return path
+
+
+def front_index(test):
+    """The largest failure index (left side of Eq. 10, or of the roles' criterion) of the crack
+    front's intact bonds of *test* (its ``front_roles``) in the last step [-], over the bond
+    engine's bonds (``ParallelBondEngine.maxFailureIndexByRole``) and the law functor's
+    (``Law2_ScGeom_ParallelBondPhys_Brittle.maxFailureIndexByRoleId``: the bonds where crack
+    faces may touch, which the tests with contact leave to the InteractionLoop)."""
+    from delam import packing
+    values = [0.0]
+    engine = test.engine
+    if engine is not None:
+        by_role = engine.maxFailureIndexByRole
+        values += [by_role[k] for k, r in enumerate(engine.roles) if r.name in test.front_roles and k < len(by_role)]
+    by_id = test.lam.law.maxFailureIndexByRoleId
+    values += [by_id[packing.ROLE_IDS[name]] for name in test.front_roles]
+    return max(values)
 
 
 def swings(rates, least=0.1):
