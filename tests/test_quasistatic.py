@@ -12,7 +12,7 @@ import pytest
 from scipy.sparse import coo_matrix
 from yade import O
 
-from delam import dcb, els, enf, quasistatic, report, runner, statics
+from delam import control, dcb, els, enf, quasistatic, report, runner, statics
 
 
 @pytest.mark.slow
@@ -449,7 +449,9 @@ def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
     carries the load its crack state carries quasi-statically at that displacement, with the
     beam's rotations as they are: the check's static load (``quasistatic.distance``, linear
     statics about the positions now) is within 0.75% of it. With the elastica's factor applied
-    on top of the deformed statics (counted twice) it read above that bound."""
+    on top of the deformed statics (counted twice) it read above that bound. The statics' failure
+    index of the crack front is within 1.5% of the DEM's own at rest (on the paper's ELS, whose
+    beam turns further, it reads higher: doc/results.md, "The ELS at `accurate`, at rest")."""
     p = els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022,
                    interval=100, tolerance=0.04, target=3.2e-3)
     test, _, _ = runner.run_test(p, els.ELS, prefix=str(tmp_path / "els"), quiet=True, checkpoint=0)
@@ -463,6 +465,10 @@ def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
     check = quasistatic.distance(test, rest)
     assert quasistatic.geometric_stiffening(test, check["displacement"]) > 1.005  # the factor would matter
     assert check["static"] == pytest.approx(rest, rel=0.0075)
+    # the crack front's failure index (Eq. 10) of this state, the statics' (the check's crack-lag F) against the DEM's
+    # own bonds' in one step at rest: on this short arm's small rotations they agree
+    O.run(1, True)
+    assert check["failure_index"] == pytest.approx(control.front_index(test), rel=0.015)
 
 
 @pytest.mark.parametrize("kw,name", [(dict(damping=1.0), "damping"), (dict(damping=math.nan), "damping"),
