@@ -214,8 +214,10 @@ def test_the_hold_ends_when_its_check_finds_the_crack_caught_up_or_after_a_quiet
 def test_a_rise_of_the_coefficient_waits_for_a_check_that_confirms_it():
     """The calibration's rule (``LoadingController.calibrate``) on its own, over real steps of an
     empty scene at epsilon 0.01: a check that would raise the coefficient leaves it as it was until
-    a second check, due a period of the loading mode later (here 200 steps), and the coefficient
-    then takes the smaller of the two measurements (one found on a crack's jump is not borne out);
+    a second check, due a period of the loading mode later (here 200 steps), while the speed aims
+    at the rise at once (``target``: tolerance / 12 instead of / 5), and the coefficient then takes
+    the smaller of the two measurements (one found on a crack's jump is not borne out, and the
+    aim returns to tolerance / 5);
     a check below the coefficient changes nothing; a confirming check with a singular crack state
     (nan) defers the confirmation by a period; no check calibrates during the hold."""
     O.reset()
@@ -232,8 +234,10 @@ def test_a_rise_of_the_coefficient_waits_for_a_check_that_confirms_it():
     class Stub:  # the controller's state that calibrate reads
         coefficient, pending, confirm_at, unconfirmed, calibrations = 5.0, None, None, 0, []
         holding, hold_until, omega, test = False, None, 2 * math.pi / period, Test()
+        tolerance, free, was_near = 0.05, 0.1, True
         rows = [(k, 0, 0, 0, 0, eps) for k in range(0, 10000, 10)]
         calibrate, confirm_due = control.LoadingController.calibrate, control.LoadingController.confirm_due
+        target = control.LoadingController.target
         _defer, _period_steps = control.LoadingController._defer, control.LoadingController._period_steps
 
         def _frequency(self):
@@ -242,17 +246,17 @@ def test_a_rise_of_the_coefficient_waits_for_a_check_that_confirms_it():
     c = Stub()
     O.run(1000, True)
     c.calibrate(dict(distance=0.03), 500)  # 3 per unit epsilon: below 5, nothing changes
-    assert (c.coefficient, c.pending) == (5.0, None)
-    c.calibrate(dict(distance=0.12), 500)  # 12: waits
+    assert (c.coefficient, c.pending) == (5.0, None) and c.target() == pytest.approx(0.05 / 5)
+    c.calibrate(dict(distance=0.12), 500)  # 12: waits, the speed aiming at it already
     assert c.coefficient == 5.0 and c.pending == pytest.approx(12) and c.confirm_at == pytest.approx(1200)
-    assert not c.confirm_due()
+    assert not c.confirm_due() and c.target() == pytest.approx(0.05 / 12)
     O.run(200, True)
     assert c.confirm_due()
     c.calibrate(dict(distance=math.nan), 500)  # a singular crack state: a period later
     assert not c.confirm_due() and c.confirm_at == pytest.approx(1400) and c.coefficient == 5.0
     O.run(200, True)
     c.calibrate(dict(distance=-0.004), 500)  # not borne out: 0.4
-    assert (c.coefficient, c.pending, c.unconfirmed) == (5.0, None, 1)
+    assert (c.coefficient, c.pending, c.unconfirmed) == (5.0, None, 1) and c.target() == pytest.approx(0.05 / 5)
     c.calibrate(dict(distance=0.12), 500)
     c.calibrate(dict(distance=0.09), 500)  # borne out: the smaller, 9
     assert c.coefficient == pytest.approx(9) and c.pending is None and c.unconfirmed == 1

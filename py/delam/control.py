@@ -28,8 +28,9 @@ proportion to it.
   ``tolerance / coefficient`` from then on, where *coefficient* is the ratio
   of the load's distance from quasi-static to epsilon, ``COEFFICIENT`` or the largest the run
   itself has measured: by a quasi-static check at the first step near failure (before the peak)
-  and at each of ``QuasiStaticCheck``'s later checks, a rise confirmed by one more check a period
-  of the loading mode later (the smaller of the two: ``calibrate``);
+  and at each of ``QuasiStaticCheck``'s later checks. A rise slows the run at once, and is kept
+  only as far as one more check a period of the loading mode later bears it out (the smaller of
+  the two: ``calibrate``; the speed until then ``tolerance / pending``, ``target``);
 - before the interface nears failure the speed is at least the one it will have there: ``free``
   omega delta_near, delta_near the displacement at which the intact lattice's statics put the
   front's failure index at ``near`` or the first interface bond at 1, whichever comes first (the
@@ -184,8 +185,11 @@ class LoadingController:
 
     def target(self):
         """The epsilon aimed at now: ``free`` before the interface nears failure, ``tolerance /
-        coefficient`` from then on (never faster than ``free``)."""
-        slow = self.tolerance / self.coefficient
+        coefficient`` from then on (never faster than ``free``), the coefficient a rise waiting
+        for its confirming check (``pending``, ``calibrate``) where it is larger: a lag the speed
+        causes grows while the run waits a loading period for the second check, and one the check
+        does not bear out costs a period at the slower speed."""
+        slow = self.tolerance / max(self.coefficient, self.pending or 0.0)
         return min(slow, self.free) if self.was_near else max(slow, self.free)
 
     # --- what it does -----------------------------------------------------------------------
@@ -253,7 +257,8 @@ class LoadingController:
         check that falls on a crack's jump sees the arm's own relaxation, which a slower speed
         would not take away. So a rise waits for a second check one period of the loading mode
         later (``confirm_due``; elsewhere in the crack's growth), and the coefficient takes the
-        smaller of the two measurements: a lag that the speed causes is there at both."""
+        smaller of the two measurements: a lag that the speed causes is there at both. While the
+        rise waits, the speed already aims at it (``target``)."""
         distance = float(check["distance"])
         if not math.isfinite(distance):  # a crack state whose statics has a mechanism
             self._defer()
