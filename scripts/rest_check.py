@@ -10,10 +10,11 @@ its crack state carries quasi-statically at that displacement, with its geometry
 beside it: the run's last check (its load averaged over the ring, the check's static load and
 distance, ``quasistatic.distance``: linear statics about the deformed positions), the same
 statics about the initial positions times the test's elastica (how the summary's limit is
-stiffened, ``report.limit_stiffening``), the run's distance from its rest state, and the crack
-front's failure index (Eq. 10) at rest as the statics give it (the F of the check's crack-lag
-term) and as the DEM's own bonds compute it (one step at rest with the fracture energies
-restored, ``control.front_index``). One markdown table row per run; OUT-rest.json holds the
+stiffened, ``report.limit_stiffening``), the run's distance from its rest state, and the
+failure index (Eq. 10) at rest as the statics give it (the F of the check's crack-lag term: the
+largest over every interface bond, the softening bonds' included) and the crack front's as the
+DEM's own bonds compute it (one step at rest with the fracture energies restored,
+``control.front_index``). One markdown table row per run; OUT-rest.json holds the
 numbers. ``scripts/rest_check_short.table``: the short ELS of the tests with and without
 crack-face friction.
 """
@@ -58,7 +59,7 @@ with open(out + "-rest.json", "w") as f:
     json.dump(result, f, indent=1, default=float)
 pct = lambda a, b: f"{100 * (a / b - 1):+.1f}%"
 print("| test | at [mm] | rest load [N] | check's statics (deformed) vs rest | initial x elastica vs rest "
-      "| elastica | run's averaged load vs rest | run's last check | front's index: statics / DEM |")
+      "| elastica | run's averaged load vs rest | run's last check | largest index: statics (every interface bond) / DEM (front) |")
 print("|---|---|---|---|---|---|---|---|---|")
 run_vs = pct(last["load"], at["load"]) if last and abs(last["displacement"] - at["displacement"]) < 1e-3 else "n/a"
 checked = f"{100 * last['distance']:+.1f}%" if last else "n/a"
