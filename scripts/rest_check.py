@@ -59,7 +59,8 @@ with open(out + "-rest.json", "w") as f:
     json.dump(result, f, indent=1, default=float)
 pct = lambda a, b: f"{100 * (a / b - 1):+.1f}%"
 print("| test | at [mm] | rest load [N] | check's statics (deformed) vs rest | initial x elastica vs rest "
-      "| elastica | run's averaged load vs rest | run's last check | largest index: statics (every interface bond) / DEM (front) |")
+      "| elastica | run's averaged load vs rest | run's last check "
+      "| largest index: statics (every interface bond) / DEM (front) |")
 print("|---|---|---|---|---|---|---|---|---|")
 run_vs = pct(last["load"], at["load"]) if last and abs(last["displacement"] - at["displacement"]) < 1e-3 else "n/a"
 checked = f"{100 * last['distance']:+.1f}%" if last else "n/a"

@@ -450,8 +450,9 @@ def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
     beam's rotations as they are: the check's static load (``quasistatic.distance``, linear
     statics about the positions now) is within 0.75% of it. With the elastica's factor applied
     on top of the deformed statics (counted twice) it read above that bound. The statics' failure
-    index of the crack front is within 1.5% of the DEM's own at rest (on the paper's ELS, whose
-    beam turns further, it reads higher: doc/results.md, "The ELS at `accurate`, at rest")."""
+    index (the largest over the interface, the check's crack-lag F) is within 1.5% of the DEM's
+    own index of the crack front at rest (on the paper's ELS, whose beam turns further, the
+    statics' reads higher, set by a softening bond: doc/results.md, "A rise that acts at once")."""
     p = els.params("ELS", "fast", length=0.05, clamp=0.01, layers=2, model_width=2 * 0.7625e-3, a0=0.022,
                    interval=100, tolerance=0.04, target=3.2e-3)
     test, _, _ = runner.run_test(p, els.ELS, prefix=str(tmp_path / "els"), quiet=True, checkpoint=0)
@@ -465,8 +466,8 @@ def test_a_check_s_statics_carry_what_the_dem_carries_at_rest(tmp_path):
     check = quasistatic.distance(test, rest)
     assert quasistatic.geometric_stiffening(test, check["displacement"]) > 1.005  # the factor would matter
     assert check["static"] == pytest.approx(rest, rel=0.0075)
-    # the crack front's failure index (Eq. 10) of this state, the statics' (the check's crack-lag F) against the DEM's
-    # own bonds' in one step at rest: on this short arm's small rotations they agree
+    # the largest failure index (Eq. 10) of this state by the statics (the check's crack-lag F, every interface bond)
+    # against the DEM's own crack front's in one step at rest: on this short arm's small rotations they agree
     O.run(1, True)
     assert check["failure_index"] == pytest.approx(control.front_index(test), rel=0.015)
 
